@@ -423,15 +423,22 @@ fn run_study(
     case_path: Option<std::path::PathBuf>,
     out_dir: String,
     quiet: bool,
-) -> PyResult<()> {
+) -> PyResult<String> {
     use dispmix_cli::case::Case;
-    let result = py.detach(|| -> anyhow::Result<()> {
+    let result = py.detach(|| -> anyhow::Result<String> {
         let (case, label) = match (case_json, case_path) {
             (Some(json), _) => (Case::from_json(&json)?, "case from Python".to_string()),
             (None, Some(path)) => (Case::load(&path)?, path.display().to_string()),
             (None, None) => (Case::default(), "built-in default case".to_string()),
         };
-        dispmix_cli::run_study(&case, &label, std::path::Path::new(&out_dir), quiet)
+        let verbosity = if quiet {
+            dispmix_cli::Verbosity::Quiet
+        } else {
+            dispmix_cli::Verbosity::Normal
+        };
+        let summary =
+            dispmix_cli::run_study(&case, &label, std::path::Path::new(&out_dir), verbosity)?;
+        Ok(serde_json::to_string(&summary)?)
     });
     result.map_err(|err| {
         let message = err

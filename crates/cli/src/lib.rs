@@ -8,8 +8,11 @@ pub mod case;
 pub mod commands;
 pub mod error;
 pub mod figures;
+pub mod pipeline;
+pub mod report;
 pub mod stages;
 pub mod store;
 
-pub use commands::{main_with_args, run_study};
+pub use commands::main_with_args;
 pub use error::{ExitStatus, InputError};
+pub use pipeline::{run_study, Verbosity};

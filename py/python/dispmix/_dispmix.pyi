@@ -113,8 +113,8 @@ def run_study(
     case_path: Optional[str] = None,
     out_dir: str = "dispmix-out",
     quiet: bool = True,
-) -> None:
-    """Run the whole study; see ``dispmix.run``."""
+) -> str:
+    """Run the whole study; see ``dispmix.run``. Returns the summary (JSON text)."""
 
 def default_case_toml() -> str:
     """The default case file, every field commented (what ``dispmix case init`` writes)."""

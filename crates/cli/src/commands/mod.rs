@@ -10,6 +10,7 @@ use clap::{Parser, Subcommand};
 
 use crate::case::{default_case_toml, Case};
 use crate::error::{exit_status_of, ExitStatus, InputError};
+use crate::pipeline::{run_study, Verbosity};
 use crate::stages::fpt::FptSettings;
 use crate::stages::pbe::{PbeRun, PbeSettings};
 use crate::{bench, figures, store};
@@ -20,8 +21,11 @@ use crate::{bench, figures, store};
 #[command(name = "dispmix", version, about, long_about = None)]
 struct Cli {
     /// Print only errors.
-    #[arg(long, short, global = true)]
+    #[arg(long, short, global = true, conflicts_with = "verbose")]
     quiet: bool,
+    /// Also print every log line (stage starts, ends, warnings) on standard error.
+    #[arg(long, short, global = true)]
+    verbose: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -59,6 +63,11 @@ enum Command {
         /// otherwise).
         #[arg(long)]
         case: Option<PathBuf>,
+    },
+    /// Collect a study's figures beside the paper's values in DIR/report.md.
+    Report {
+        /// The output folder of `dispmix run`.
+        dir: PathBuf,
     },
     /// Case files.
     Case {
@@ -135,12 +144,17 @@ fn report_error(err: &anyhow::Error) {
 
 fn run_command(cli: Cli) -> Result<()> {
     let quiet = cli.quiet;
+    let verbosity = match (cli.quiet, cli.verbose) {
+        (true, _) => Verbosity::Quiet,
+        (false, true) => Verbosity::Verbose,
+        (false, false) => Verbosity::Normal,
+    };
     match cli.command {
         Command::Run { case, out } => {
             let label = case
                 .as_deref()
                 .map_or("built-in default case".into(), |p| p.display().to_string());
-            run_study(&load_case(case.as_deref())?, &label, &out, quiet)
+            run_study(&load_case(case.as_deref())?, &label, &out, verbosity).map(|_| ())
         }
         Command::Pbe { case, out, figure } => {
             let case = load_case(case.as_deref())?;
@@ -166,6 +180,13 @@ fn run_command(cli: Cli) -> Result<()> {
                     out.with_extension("csv").display(),
                     out.with_extension("png").display()
                 );
+            }
+            Ok(())
+        }
+        Command::Report { dir } => {
+            let path = crate::report::write_report(&dir)?;
+            if !quiet {
+                println!("wrote {}", path.display());
             }
             Ok(())
         }
@@ -327,49 +348,4 @@ fn print_pbe_summary(runs: &[PbeRun], seconds: f64) {
         }
     }
     println!("pbe: {seconds:.3} s");
-}
-
-/// `dispmix run`: every stage of the study that exists, in order, into the folder `out`;
-/// `label` names the case in the log.
-pub fn run_study(case: &Case, label: &str, out: &Path, quiet: bool) -> Result<()> {
-    let case = case.clone();
-    // Check the whole case before computing anything.
-    FptSettings::resolve(&case.fpt)?;
-    PbeSettings::resolve(&case.pbe)?;
-    std::fs::create_dir_all(out.join("figures"))
-        .with_context(|| format!("cannot create {}", out.display()))?;
-    std::fs::write(out.join("case.toml"), case.to_toml())?;
-    if !quiet {
-        println!("dispmix run: {label} -> {}", out.display());
-        println!(
-            "stages flow, track, fpt and dem are not implemented yet: the pbe stage takes its \
-             breakup rates from the case's [pbe.rates] section"
-        );
-    }
-    let started = Instant::now();
-    let (pbe_out, pbe_fig) = (out.join("pbe.h5"), out.join("figures/fig11_pbe.png"));
-    if store::stored_fingerprint(&pbe_out).as_deref() == Some(pbe_fingerprint(&case)?.as_str()) {
-        // Unchanged inputs: keep the results, redraw the figure only if it is missing.
-        if !pbe_fig.exists() {
-            figures::pbe_figure(&store::read_pbe(&pbe_out)?.1, &pbe_fig)?;
-        }
-        if !quiet {
-            println!(
-                "pbe: cached ({} is up to date with the case)",
-                pbe_out.display()
-            );
-        }
-        return Ok(());
-    }
-    let runs = pbe_stage(&case, &pbe_out, &pbe_fig)?;
-    if !quiet {
-        print_pbe_summary(&runs, started.elapsed().as_secs_f64());
-        println!(
-            "wrote {}, {} and {}",
-            out.join("case.toml").display(),
-            out.join("pbe.h5").display(),
-            out.join("figures/fig11_pbe.png").display()
-        );
-    }
-    Ok(())
 }
