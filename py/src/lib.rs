@@ -459,6 +459,14 @@ fn default_case_toml() -> String {
     dispmix_cli::case::default_case_toml()
 }
 
+/// The resolved case file (every default filled in) of a case given as JSON text.
+#[pyfunction]
+fn case_to_toml(case_json: &str) -> PyResult<String> {
+    dispmix_cli::case::Case::from_json(case_json)
+        .map(|c| c.to_toml())
+        .map_err(|e| InvalidArgumentError::new_err(e.to_string()))
+}
+
 #[pymodule]
 fn _dispmix(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
@@ -483,5 +491,6 @@ fn _dispmix(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(track::breakup_frequency, m)?)?;
     m.add_function(wrap_pyfunction!(default_case_toml, m)?)?;
     m.add_function(wrap_pyfunction!(run_study, m)?)?;
+    m.add_function(wrap_pyfunction!(case_to_toml, m)?)?;
     Ok(())
 }

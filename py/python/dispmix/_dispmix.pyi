@@ -199,3 +199,6 @@ def generate_agglomerate(
     n: int, *, df: float = 2.3, kf: Optional[float] = None, seed: int = 0
 ) -> Tuple[NDArray[np.float64], NDArray[np.uint64]]:
     """Cluster-cluster aggregation: (positions (n, 3) in units of a, bonds (n - 1, 2))."""
+
+def case_to_toml(case_json: str) -> str:
+    """The resolved case file (every default filled in) of a case given as JSON text."""
