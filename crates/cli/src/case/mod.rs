@@ -10,6 +10,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::InputError;
 
+mod preset;
+pub use preset::Preset;
+
 /// A whole case file.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -213,6 +216,21 @@ impl Case {
         let mut case = Self::from_toml(&text, &path.display().to_string())?;
         let base = path.parent().unwrap_or(Path::new("."));
         case.pbe.resolve_paths(base);
+        Ok(case)
+    }
+
+    /// The case of `preset`, overridden by the case file at `path` if given (relative paths
+    /// inside it resolved against its folder).
+    pub fn load_with_preset(path: Option<&Path>, preset: Preset) -> Result<Self, InputError> {
+        let Some(path) = path else {
+            return preset.case(None);
+        };
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            InputError::new(format!("cannot read case file {}: {e}", path.display()))
+        })?;
+        let mut case = preset.case(Some((&path.display().to_string(), &text)))?;
+        case.pbe
+            .resolve_paths(path.parent().unwrap_or(Path::new(".")));
         Ok(case)
     }
 

@@ -8,7 +8,7 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 
-use crate::case::{default_case_toml, Case};
+use crate::case::{default_case_toml, Case, Preset};
 use crate::error::{exit_status_of, ExitStatus, InputError};
 use crate::pipeline::{run_study, Verbosity};
 use crate::stages::fpt::FptSettings;
@@ -39,6 +39,10 @@ enum Command {
         /// Output folder.
         #[arg(long, short, default_value = "dispmix-out")]
         out: PathBuf,
+        /// Starting point the case file overrides: `quick` (default without a case file;
+        /// minutes on a laptop) or `paper` (default with one: the paper's scale).
+        #[arg(long, value_enum)]
+        preset: Option<Preset>,
     },
     /// Fragmentation population balance (paper eqs. 12-13).
     Pbe {
@@ -150,11 +154,18 @@ fn run_command(cli: Cli) -> Result<()> {
         (false, false) => Verbosity::Normal,
     };
     match cli.command {
-        Command::Run { case, out } => {
-            let label = case
-                .as_deref()
-                .map_or("built-in default case".into(), |p| p.display().to_string());
-            run_study(&load_case(case.as_deref())?, &label, &out, verbosity).map(|_| ())
+        Command::Run { case, out, preset } => {
+            let preset = preset.unwrap_or(if case.is_some() {
+                Preset::Paper
+            } else {
+                Preset::Quick
+            });
+            let label = match &case {
+                Some(p) => format!("{} (preset {})", p.display(), preset.name()),
+                None => format!("built-in {} preset", preset.name()),
+            };
+            let case = Case::load_with_preset(case.as_deref(), preset)?;
+            run_study(&case, &label, &out, verbosity).map(|_| ())
         }
         Command::Pbe { case, out, figure } => {
             let case = load_case(case.as_deref())?;
