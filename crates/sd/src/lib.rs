@@ -1,5 +1,6 @@
 //! Fractal agglomerates and Stokesian-dynamics DEM of their breakup in a linear flow.
 //!
+//! - [`analysis`]: the campaign's power-law fits, the Fr collapse and the fragment-size PDF.
 //! - [`aggregate`]: tunable cluster-cluster aggregation (Thouy & Jullien 1994; Filippov 2000):
 //!   agglomerates on the fractal law `N = k_f (Rg/a)^d_f`, one contact per collision.
 //! - [`contact`]: interparticle forces: van der Waals with retardation, JKR contact with adhesion,
@@ -9,6 +10,7 @@
 //!   ([`solve_mobility`], [`StokesianSystem`]).
 
 pub mod aggregate;
+pub mod analysis;
 pub mod contact;
 pub mod error;
 pub mod hydro;
