@@ -1,5 +1,7 @@
 //! The crate's error type.
 
+use crate::contact::ContactError;
+
 /// Everything that can go wrong setting up or solving a Stokesian-dynamics problem.
 #[derive(Debug, thiserror::Error)]
 pub enum SdError {
@@ -43,6 +45,17 @@ pub enum SdError {
         name: &'static str,
         got: usize,
         expected: usize,
+    },
+    /// A contact-model parameter is out of range (see [`ContactError`]).
+    #[error("contact.{0}")]
+    Contact(#[from] ContactError),
+    /// A time integration left its range of validity (an overlap beyond the limit, a
+    /// non-finite velocity): the time step is too large for the contact stiffness or the flow.
+    #[error("the DEM run diverged at step {step} (t = {time:e} s): {message}")]
+    Diverged {
+        step: usize,
+        time: f64,
+        message: String,
     },
 }
 
