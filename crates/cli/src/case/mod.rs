@@ -10,10 +10,15 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::InputError;
 
+mod dem;
+pub use dem::{DemSection, RampSection};
+
 /// A whole case file.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Case {
+    /// The DEM campaign of agglomerate breakup.
+    pub dem: DemSection,
     /// The first-passage-time breakup-frequency stage.
     pub fpt: FptSection,
     /// The population balance stage.
@@ -312,7 +317,7 @@ table_sigma = {ts}
 table_frequency = {tf}
 interpolation = "{interp}"          # "linear" (paper) or "log-log"
 out_of_range = "{oor}"            # "clamp" (use the end value, warn) or "error"
-"#,
+{dem}"#,
         classes = d.classes,
         initial_size = d.initial_size,
         initial_concentration = d.initial_concentration,
@@ -341,6 +346,7 @@ out_of_range = "{oor}"            # "clamp" (use the end value, warn) or "error"
         f_res = f.resamples,
         f_conf = f.confidence,
         f_seed = f.seed,
+        dem = dem::dem_toml(),
     )
 }
 

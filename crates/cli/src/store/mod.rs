@@ -8,6 +8,7 @@
 //! Files are written atomically: into `NAME.tmp` beside the target, flushed and closed, then renamed
 //! over the target. A killed run leaves either the old file or the new one, never half of one.
 
+mod dem;
 mod fpt;
 mod pbe;
 mod track;
@@ -18,6 +19,9 @@ use anyhow::{Context, Result};
 use hdf5::types::VarLenUnicode;
 use hdf5::{Group, Location};
 
+pub use self::dem::{
+    read_campaign, read_run, write_campaign, write_run, write_xyz, CampaignHeader, HISTORY_COLUMNS,
+};
 pub use self::fpt::{read_frequency_table, write_fpt, write_frequency_table, FptTable};
 pub use self::pbe::{read_pbe, write_pbe, StoredPbeRun};
 pub use self::track::{read_stress_histories, write_track, StressHistories};
