@@ -1,5 +1,7 @@
 //! The `dispmix` command line.
 
+pub mod dem;
+
 use std::ffi::OsString;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -59,6 +61,11 @@ enum Command {
         /// otherwise).
         #[arg(long)]
         case: Option<PathBuf>,
+    },
+    /// DEM of agglomerate breakup under a shear ramp: one run, a campaign, merging shards.
+    Dem {
+        #[command(subcommand)]
+        action: dem::DemAction,
     },
     /// Case files.
     Case {
@@ -196,11 +203,13 @@ fn run_command(cli: Cli) -> Result<()> {
                 let c = Case::load(&case)?;
                 FptSettings::resolve(&c.fpt)?;
                 PbeSettings::resolve(&c.pbe)?;
+                crate::stages::dem::DemSettings::resolve(&c.dem)?;
                 print!("{}", c.to_toml());
                 Ok(())
             }
         },
         Command::Bench { stage, json, quick } => bench::run(stage, json, quick),
+        Command::Dem { action } => dem::run(action, quiet),
     }
 }
 

@@ -1,11 +1,13 @@
 //! PNG figures like the paper's, drawn with plotters and a font compiled into the binary (so no
 //! system font is needed).
 
+mod dem;
 mod fpt;
 mod pbe;
 
 use std::sync::Once;
 
+pub use self::dem::{dem_figure_paths, dem_figures};
 pub use self::fpt::{fpt_figure, FrequencyCurve};
 pub use self::pbe::pbe_figure;
 

@@ -163,19 +163,31 @@ pub fn run_into_dir(
     })?;
     let steps = rec.result.steps as u64;
     progress.steps(steps.saturating_sub(last));
-    // The XYZ first: a run file on disk means its XYZ is complete too.
+    write_run_files(&path, case, settings, &rec, &fingerprint)?;
+    progress.run_done(spec, false, budget.saturating_sub(steps));
+    let mut rec = rec;
+    rec.result.snapshots.clear();
+    Ok((rec, false))
+}
+
+/// Writes a finished run: the extended XYZ of its snapshots (`path` with extension `xyz`), then
+/// the HDF5 file `path` with `fingerprint`, both atomically. The XYZ goes first, so that a run
+/// file on disk means its XYZ is complete too.
+pub fn write_run_files(
+    path: &Path,
+    case: &Case,
+    settings: &DemSettings,
+    rec: &RunRecord,
+    fingerprint: &str,
+) -> Result<()> {
     store::write_xyz(
         &path.with_extension("xyz"),
         settings.params.contact.radius,
         &rec.result.snapshots,
     )?;
-    store::write_stage_file(&path, "dem-run", &case.to_toml(), &fingerprint, |f| {
-        store::write_run(f, &rec)
-    })?;
-    progress.run_done(spec, false, budget.saturating_sub(steps));
-    let mut rec = rec;
-    rec.result.snapshots.clear();
-    Ok((rec, false))
+    store::write_stage_file(path, "dem-run", &case.to_toml(), fingerprint, |f| {
+        store::write_run(f, rec)
+    })
 }
 
 /// Runs `specs` in parallel (rayon; each run single-threaded inside) into `runs_dir`.
