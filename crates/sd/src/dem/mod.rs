@@ -73,9 +73,14 @@
 //! [`ShearRamp::hold_steps_stable`] consecutive steps (a fragment that splits again, or two
 //! that re-aggregate, restart the count).
 
+mod neighbours;
 mod orientation;
 mod params;
 mod result;
+mod simulate;
+mod state;
+#[cfg(test)]
+mod tests;
 
 pub use orientation::rotate_to_orientation;
 pub use params::{DemParams, ShearRamp, SIMPLE_SHEAR, TRACE_TOLERANCE};
@@ -101,12 +106,5 @@ pub fn simulate_breakup(
     ramp: &ShearRamp,
     observer: &mut dyn FnMut(&DemProgress) -> ControlFlow<()>,
 ) -> Result<BreakupResult, SdError> {
-    params.validate()?;
-    ramp.validate()?;
-    let _ = (positions_in_a, observer);
-    // The time loop lands in the next commit; until then the API is callable and says so.
-    Err(SdError::invalid(
-        "simulate_breakup",
-        "the DEM time loop is not implemented yet (API only)",
-    ))
+    simulate::run(positions_in_a, params, ramp, observer)
 }

@@ -6,7 +6,8 @@
 pub struct HistoryRow {
     /// Simulated time, s.
     pub time: f64,
-    /// Imposed stress `mu gdot`, Pa.
+    /// Imposed stress `mu gdot` of the step that ended at `time`, Pa (explicit Euler: the flow
+    /// at the start of that step, `stress_at(time - dt)` on the ramp).
     pub stress: f64,
     /// Accumulated generalised strain `int gdot dt` (dimensionless).
     pub strain: f64,
@@ -94,7 +95,7 @@ pub struct DemProgress {
     pub time: f64,
     /// Longest simulated time of the run, s (for an ETA; the run usually ends earlier).
     pub max_time: f64,
-    /// Imposed stress, Pa.
+    /// Imposed stress of the step that ended at `time`, Pa (as in [`HistoryRow::stress`]).
     pub stress: f64,
     /// The phase of the protocol.
     pub phase: Phase,

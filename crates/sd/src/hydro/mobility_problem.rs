@@ -39,7 +39,7 @@ pub struct MobilitySolution {
 }
 
 /// Strain components and angular velocity of a velocity gradient, after checking it.
-fn decompose_gradient(grad_u: &[[f64; 3]; 3]) -> Result<([f64; 5], [f64; 3]), SdError> {
+pub(crate) fn decompose_gradient(grad_u: &[[f64; 3]; 3]) -> Result<([f64; 5], [f64; 3]), SdError> {
     for (i, row) in grad_u.iter().enumerate() {
         for (j, &g) in row.iter().enumerate() {
             if !g.is_finite() {
@@ -273,4 +273,4 @@ pub fn solve_mobility(
 }
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;

@@ -279,7 +279,7 @@ fn grand_resistance_is_symmetric_positive_definite_for_clusters() {
 
 /// Rigid-body motion (V, w about `c`) of a force- and torque-free cluster in the linear flow,
 /// from a full resistance matrix in units of a and mu (column-major, `11N`, split layout).
-fn rigid_body_motion(r: &[f64], x: &[[f64; 3]], g: &[[f64; 3]; 3]) -> [f64; 6] {
+pub(crate) fn rigid_body_motion(r: &[f64], x: &[[f64; 3]], g: &[[f64; 3]; 3]) -> [f64; 6] {
     let n = x.len();
     let dim = 11 * n;
     let (e, omega_inf) = decompose_gradient(g).expect("traceless");
