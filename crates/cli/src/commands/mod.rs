@@ -1,5 +1,7 @@
 //! The `dispmix` command line.
 
+pub mod dem;
+
 use std::ffi::OsString;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -72,6 +74,11 @@ enum Command {
     Report {
         /// The output folder of `dispmix run`.
         dir: PathBuf,
+    },
+    /// DEM of agglomerate breakup under a shear ramp: one run, a campaign, merging shards.
+    Dem {
+        #[command(subcommand)]
+        action: dem::DemAction,
     },
     /// Case files.
     Case {
@@ -228,11 +235,13 @@ fn run_command(cli: Cli) -> Result<()> {
                 let c = Case::load(&case)?;
                 FptSettings::resolve(&c.fpt)?;
                 PbeSettings::resolve(&c.pbe)?;
+                crate::stages::dem::DemSettings::resolve(&c.dem)?;
                 print!("{}", c.to_toml());
                 Ok(())
             }
         },
         Command::Bench { stage, json, quick } => bench::run(stage, json, quick),
+        Command::Dem { action } => dem::run(action, quiet),
     }
 }
 
