@@ -3,3 +3,4 @@
 
 pub mod fpt;
 pub mod pbe;
+pub mod track;
