@@ -8,6 +8,7 @@
 //! Files are written atomically: into `NAME.tmp` beside the target, flushed and closed, then renamed
 //! over the target. A killed run leaves either the old file or the new one, never half of one.
 
+pub mod flow;
 mod fpt;
 mod pbe;
 mod track;
