@@ -10,6 +10,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::InputError;
 
+mod track;
+
+pub use self::track::{track_case_toml, TrackSection};
+
 /// A whole case file.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -18,6 +22,8 @@ pub struct Case {
     pub fpt: FptSection,
     /// The population balance stage.
     pub pbe: PbeSection,
+    /// The tracking stage.
+    pub track: TrackSection,
 }
 
 /// `[fpt]`: breakup frequency against critical stress from the tracers' stress histories (paper
@@ -341,7 +347,8 @@ out_of_range = "{oor}"            # "clamp" (use the end value, warn) or "error"
         f_res = f.resamples,
         f_conf = f.confidence,
         f_seed = f.seed,
-    )
+    ) + "\n"
+        + &track_case_toml()
 }
 
 #[cfg(test)]

@@ -195,7 +195,8 @@ impl MixerDomain {
         let b = curve(theta);
         // Tangent dC/dtheta (slope of r by a central difference), outward normal (T_y, -T_x).
         let eps = 1e-7;
-        let dr = (self.profile.radius(theta + eps) - self.profile.radius(theta - eps)) / (2.0 * eps);
+        let dr =
+            (self.profile.radius(theta + eps) - self.profile.radius(theta - eps)) / (2.0 * eps);
         let r = self.profile.radius(theta);
         let tangent = [
             dr * theta.cos() - r * theta.sin(),
@@ -318,9 +319,7 @@ mod tests {
             let pose = mesh.pose(&angles);
             let meshed: f64 = pose.cell_volume.iter().sum();
             let area = d.area();
-            println!(
-                "t = {t}: fluid area {area:.6} m^2, counted {counted:.6}, mesh {meshed:.6}"
-            );
+            println!("t = {t}: fluid area {area:.6} m^2, counted {counted:.6}, mesh {meshed:.6}");
             assert!((counted - area).abs() < 2e-3 * area, "{counted} vs {area}");
             // The mesh's walls are chords of the analytic curves (less chamber, less rotor).
             assert!((area - meshed).abs() < 1e-4 * area, "{meshed} vs {area}");
@@ -370,7 +369,10 @@ mod tests {
                         let err = dist2(b.point, w).sqrt();
                         assert!(err < 1e-8, "rotor {k} theta {theta} delta {delta}: {err}");
                         assert!((b.normal[0] - n[0]).abs() + (b.normal[1] - n[1]).abs() < 1e-5);
-                        let q = [b.point[0] + 1e-6 * b.normal[0], b.point[1] + 1e-6 * b.normal[1]];
+                        let q = [
+                            b.point[0] + 1e-6 * b.normal[0],
+                            b.point[1] + 1e-6 * b.normal[1],
+                        ];
                         assert!(d.contains(q, t));
                         checked += 1;
                     }
@@ -405,10 +407,20 @@ mod tests {
             } else {
                 dist2(p, j).sqrt()
             };
-            let expected = if to_lobe > 0.0 { to_lobe.min(to_ram) } else { to_ram };
+            let expected = if to_lobe > 0.0 {
+                to_lobe.min(to_ram)
+            } else {
+                to_ram
+            };
             let got = dist2(p, b.point).sqrt();
-            assert!((got - expected).abs() < 1e-12, "{offset:?}: {got} vs {expected}");
-            let q = [b.point[0] + 1e-6 * b.normal[0], b.point[1] + 1e-6 * b.normal[1]];
+            assert!(
+                (got - expected).abs() < 1e-12,
+                "{offset:?}: {got} vs {expected}"
+            );
+            let q = [
+                b.point[0] + 1e-6 * b.normal[0],
+                b.point[1] + 1e-6 * b.normal[1],
+            ];
             assert!(d.contains(q, 0.0), "{offset:?}");
         }
         println!("{checked} rotor wall points recovered");
@@ -445,7 +457,11 @@ mod tests {
             let (t0, t1) = (n as f64 * dt, (n + 1) as f64 * dt);
             let (_, info) = tracers.advance(&field, &d, t0, t1, &params).unwrap();
             counted += info.projected as u64;
-            let out = tracers.positions().iter().filter(|&&p| !d.contains(p, t1)).count();
+            let out = tracers
+                .positions()
+                .iter()
+                .filter(|&&p| !d.contains(p, t1))
+                .count();
             assert_eq!(out, 0, "step {n}: tracers outside the fluid");
         }
         println!("{counted} put-backs over 50 steps of 400 tracers");

@@ -1,0 +1,153 @@
+//! The tracking stage on a small Couette cell: the in-process and stored paths agree exactly, and
+//! the tracked stress is the exact power-law Couette stress at each tracer's radius.
+
+use super::*;
+use flow::geometry::CouetteGeometry;
+use flow::solver::FlowParams;
+use track::tracer::Annulus;
+
+use crate::store::flow::{
+    step_name, write_mesh, write_step, write_step_summaries, StepRecord, StepSummary, StoredMesh,
+};
+
+const N: f64 = 0.5;
+
+fn geometry() -> CouetteGeometry {
+    CouetteGeometry {
+        n_radial_rotor: 4,
+        n_radial_stator: 4,
+        n_theta_rotor: 36,
+        n_theta_stator: 44,
+        ..Default::default()
+    }
+}
+
+fn solver() -> QuasiSteadySolver {
+    let params = FlowParams {
+        power_law_index: N,
+        ..Default::default()
+    };
+    QuasiSteadySolver::new(geometry().mesh().unwrap(), params).unwrap()
+}
+
+fn settings() -> TrackSettings {
+    let section = TrackSection {
+        tracers: 40,
+        periods: 0.02,
+        scheme: "rk2".into(),
+        ..Default::default()
+    };
+    TrackSettings::resolve(&section).unwrap()
+}
+
+fn domain() -> TrackDomain {
+    let g = geometry();
+    TrackDomain::Annulus(Annulus::new([0.0, 0.0], g.r_inner, g.r_outer).unwrap())
+}
+
+/// Writes a flow file of the quasi-steady positions `t = k dt`, k < steps, as the flow stage
+/// does (its store functions), and returns its path.
+fn stored_flow(dir: &std::path::Path, dt: f64, steps: usize) -> std::path::PathBuf {
+    let mut solver = solver();
+    let mesh = solver.mesh().clone();
+    let stored = StoredMesh::from_mesh(&mesh);
+    let mut records = Vec::new();
+    let mut map = None;
+    for k in 0..steps {
+        let t = k as f64 * dt;
+        let sol = solver.solve_at_time(t, &NoProgress).unwrap();
+        let m = map.get_or_insert_with(|| TrackingMap::new(&mesh, &sol).unwrap());
+        records.push(StepRecord::from_solution(k, t, &mesh, m, &sol).unwrap());
+    }
+    let map = map.unwrap();
+    let path = dir.join("flow.h5");
+    crate::store::write_atomically(&path, "flow", "", |f| {
+        write_mesh(f, &stored, map.zones())?;
+        let steps = f.create_group("steps")?;
+        let mut summary = StepSummary::default();
+        for (k, rec) in records.iter().enumerate() {
+            write_step(&steps, &step_name(k), rec, &stored, false)?;
+            summary.push(rec, &stored.cell_area);
+        }
+        write_step_summaries(&steps, &summary)
+    })
+    .unwrap();
+    path
+}
+
+#[test]
+fn in_process_and_stored_paths_give_the_same_histories() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = settings();
+    let omega = geometry().omega;
+    let flow_dt = 0.004;
+    let revolution = TAU / omega.abs();
+    assert!(s.grid(flow_dt, &[]).is_err(), "no turning zone");
+    let steps = (s.periods * revolution / flow_dt).round() as usize + 1;
+    let path = stored_flow(dir.path(), flow_dt, steps);
+    let file = FlowFile::open(&path).unwrap();
+    let d = domain();
+    let stored = run_stored(&s, &file, &d, None, |_| {}, |_| {}).unwrap();
+    let mut solver = solver();
+    let direct = run_in_process(&s, &mut solver, flow_dt, &d, |_| {}, |_| {}).unwrap();
+    println!(
+        "{} tracers x {} records, {} flow steps, {} put-backs",
+        stored.tracers,
+        stored.samples(),
+        stored.flow_steps,
+        stored.put_backs()
+    );
+    assert_eq!(stored.samples(), steps);
+    assert_eq!(stored, direct);
+
+    // The exact power-law Couette stress C / r^2 at each tracer's radius, and tracers on circles.
+    let g = geometry();
+    let (_, torque) = flow::analytic::couette(g.r_inner, g.r_inner, g.r_outer, omega, N, 5.8e4);
+    let c = torque / TAU;
+    let mut worst: f64 = 0.0;
+    let mut drift: f64 = 0.0;
+    let n = stored.samples();
+    for i in 0..stored.tracers {
+        let r0 = stored.position[i * n * 2].hypot(stored.position[i * n * 2 + 1]);
+        for k in 0..n {
+            let at = (i * n + k) * 2;
+            let r = stored.position[at].hypot(stored.position[at + 1]);
+            drift = drift.max((r - r0).abs() / (g.r_outer - g.r_inner));
+            worst = worst.max((stored.stress[i * n + k] / (c / (r * r)) - 1.0).abs());
+        }
+    }
+    println!(
+        "largest relative stress error {worst:.3e}, largest radial drift {drift:.2e} of the gap"
+    );
+    assert!(worst < 0.1, "{worst}");
+    assert!(drift < 1e-3, "{drift}");
+}
+
+#[test]
+fn a_short_flow_file_is_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = settings();
+    let path = stored_flow(dir.path(), 0.004, 3);
+    let file = FlowFile::open(&path).unwrap();
+    let err = run_stored(&s, &file, &domain(), None, |_| {}, |_| {}).unwrap_err();
+    assert!(err.to_string().contains("the flow ends"), "{err}");
+    // Repeating needs the rotor to turn by a multiple of pi per period.
+    let err = run_stored(&s, &file, &domain(), Some(0.012), |_| {}, |_| {}).unwrap_err();
+    assert!(err.to_string().contains("not a multiple of pi"), "{err}");
+}
+
+#[test]
+fn bad_track_sections_name_the_field() {
+    for (line, field) in [
+        ("tracers = 0", "track.tracers"),
+        ("periods = -1.0", "track.periods"),
+        ("scheme = \"rk3\"", "track.scheme"),
+        ("dt = -1e-3", "track.dt"),
+        ("substeps = 0", "track.substeps"),
+        ("wall_offset = 0.5", "track.wall_offset"),
+    ] {
+        let case = crate::case::Case::from_toml(&format!("[track]\n{line}\n"), "t").unwrap();
+        let err = TrackSettings::resolve(&case.track).unwrap_err().to_string();
+        assert!(err.starts_with(field), "{line}: {err}");
+    }
+}
