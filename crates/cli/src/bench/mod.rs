@@ -1,6 +1,7 @@
 //! `dispmix bench STAGE`: the figures each stage's issue asks for, with the reference measured in
 //! the same run. Benchmarks are never timed assertions; they print (a table, or JSON).
 
+mod flow;
 mod pbe;
 mod track;
 
@@ -12,6 +13,8 @@ use serde::Serialize;
 pub enum Stage {
     /// The population balance: the paper case against scipy's LSODA and VODE, and P = 100 000.
     Pbe,
+    /// The flow solver: time per step against cell count (quick mesh; 45k/90k/180k with --full).
+    Flow,
     /// The tracking stage: first-passage-time analysis and Shepard interpolation at the issue's size.
     Track,
 }
@@ -48,8 +51,9 @@ pub struct Report {
 }
 
 /// Runs a stage's benchmarks and prints them.
-pub fn run(stage: Stage, json: bool, quick: bool) -> Result<()> {
+pub fn run(stage: Stage, json: bool, quick: bool, full: bool) -> Result<()> {
     let report = match stage {
+        Stage::Flow => flow::bench(quick, full)?,
         Stage::Pbe => pbe::bench(quick)?,
         Stage::Track => track::bench(quick)?,
     };

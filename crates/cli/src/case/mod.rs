@@ -10,10 +10,17 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::InputError;
 
+mod flow;
+pub use self::flow::{
+    case_toml_for_geometry, ChannelSection, CouetteSection, FlowSection, MixerSection,
+};
+
 /// A whole case file.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Case {
+    /// The flow stage.
+    pub flow: FlowSection,
     /// The first-passage-time breakup-frequency stage.
     pub fpt: FptSection,
     /// The population balance stage.
@@ -262,7 +269,7 @@ pub fn default_case_toml() -> String {
         let items: Vec<String> = v.iter().map(|x| format!("{x:e}")).collect();
         format!("[{}]", items.join(", "))
     };
-    format!(
+    let mut text = format!(
         r#"# dispmix case file. Every key is optional; the values below are the defaults
 # (the paper's values where the paper gives them: Frungieri et al., Chem. Eng. Sci. 2022).
 # Unknown keys are rejected. Relative paths are resolved against this file's folder.
@@ -341,7 +348,9 @@ out_of_range = "{oor}"            # "clamp" (use the end value, warn) or "error"
         f_res = f.resamples,
         f_conf = f.confidence,
         f_seed = f.seed,
-    )
+    );
+    text.push_str(&flow::flow_case_toml("mixer"));
+    text
 }
 
 #[cfg(test)]

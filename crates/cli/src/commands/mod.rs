@@ -8,11 +8,13 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 
-use crate::case::{default_case_toml, Case};
+use crate::case::Case;
 use crate::error::{exit_status_of, ExitStatus, InputError};
 use crate::stages::fpt::FptSettings;
 use crate::stages::pbe::{PbeRun, PbeSettings};
 use crate::{bench, figures, store};
+
+mod flow;
 
 /// dispmix: how filler agglomerates break up in an internal mixer, from the flow to the
 /// population balance.
@@ -34,6 +36,26 @@ enum Command {
         case: Option<PathBuf>,
         /// Output folder.
         #[arg(long, short, default_value = "dispmix-out")]
+        out: PathBuf,
+    },
+    /// The flow stage: power-law flow in the mixer (or Couette, channel) on a sliding mesh.
+    Flow {
+        /// Case file (TOML); the built-in default case when omitted.
+        case: Option<PathBuf>,
+        /// Output HDF5 file (also NAME.xdmf, NAME.csv, NAME-maps.png, NAME-cdf.png).
+        #[arg(long, short, default_value = "flow.h5")]
+        out: PathBuf,
+        /// Continue an interrupted run from its last stored step.
+        #[arg(long)]
+        resume: bool,
+    },
+    /// Stress CDFs of several flow files in one figure (the paper's Fig. 4).
+    FlowCdf {
+        /// Flow files (written by `dispmix flow`).
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Output PNG.
+        #[arg(long, short, default_value = "fig4_stress_cdf.png")]
         out: PathBuf,
     },
     /// Fragmentation population balance (paper eqs. 12-13).
@@ -76,6 +98,9 @@ enum Command {
         /// Shorter measurement (fewer repeats), for a quick look.
         #[arg(long)]
         quick: bool,
+        /// Larger problems too (flow: meshes of 45k, 90k and 180k cells).
+        #[arg(long)]
+        full: bool,
     },
 }
 
@@ -89,6 +114,9 @@ enum CaseAction {
         /// Overwrite an existing file.
         #[arg(long)]
         force: bool,
+        /// Flow geometry of the case.
+        #[arg(long, default_value = "mixer", value_parser = ["mixer", "couette", "channel"])]
+        geometry: String,
     },
     /// Check a case file and print it resolved, with every default filled in.
     Check {
@@ -170,13 +198,18 @@ fn run_command(cli: Cli) -> Result<()> {
             Ok(())
         }
         Command::Case { action } => match action {
-            CaseAction::Init { out: None, .. } => {
-                print!("{}", default_case_toml());
+            CaseAction::Init {
+                out: None,
+                geometry,
+                ..
+            } => {
+                print!("{}", crate::case::case_toml_for_geometry(&geometry));
                 Ok(())
             }
             CaseAction::Init {
                 out: Some(path),
                 force,
+                geometry,
             } => {
                 if path.exists() && !force {
                     return Err(InputError::new(format!(
@@ -185,7 +218,7 @@ fn run_command(cli: Cli) -> Result<()> {
                     ))
                     .into());
                 }
-                std::fs::write(&path, default_case_toml())
+                std::fs::write(&path, crate::case::case_toml_for_geometry(&geometry))
                     .with_context(|| format!("cannot write {}", path.display()))?;
                 if !quiet {
                     println!("wrote {}", path.display());
@@ -196,11 +229,21 @@ fn run_command(cli: Cli) -> Result<()> {
                 let c = Case::load(&case)?;
                 FptSettings::resolve(&c.fpt)?;
                 PbeSettings::resolve(&c.pbe)?;
+                crate::stages::flow::FlowSettings::resolve(&c.flow)?;
                 print!("{}", c.to_toml());
                 Ok(())
             }
         },
-        Command::Bench { stage, json, quick } => bench::run(stage, json, quick),
+        Command::Bench {
+            stage,
+            json,
+            quick,
+            full,
+        } => bench::run(stage, json, quick, full),
+        Command::Flow { case, out, resume } => {
+            flow::flow_command(&load_case(case.as_deref())?, &out, resume, quiet)
+        }
+        Command::FlowCdf { files, out } => flow::flow_cdf_command(&files, &out, quiet),
     }
 }
 

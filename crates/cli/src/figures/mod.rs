@@ -1,11 +1,13 @@
 //! PNG figures like the paper's, drawn with plotters and a font compiled into the binary (so no
 //! system font is needed).
 
+mod flow;
 mod fpt;
 mod pbe;
 
 use std::sync::Once;
 
+pub use self::flow::{flow_cdf, flow_maps};
 pub use self::fpt::{fpt_figure, FrequencyCurve};
 pub use self::pbe::pbe_figure;
 

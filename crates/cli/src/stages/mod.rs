@@ -1,5 +1,6 @@
 //! The stages as the pipeline runs them: each turns a case section and upstream files into its
 //! results.
 
+pub mod flow;
 pub mod fpt;
 pub mod pbe;

@@ -171,6 +171,20 @@ impl TransientSolver {
         &self.current
     }
 
+    /// The level before the current one (`u^{n-1}`), once two levels exist.
+    pub fn previous_state(&self) -> Option<&State> {
+        self.previous.as_ref()
+    }
+
+    /// The same solver restarted from two stored levels: `previous` is the flow one step before
+    /// the initial state, and `steps_done` the steps already taken, so the next step is BDF2
+    /// exactly as in the uninterrupted run (used to resume a killed run).
+    pub fn resumed(mut self, previous: Option<State>, steps_done: usize) -> Self {
+        self.previous = previous;
+        self.step = steps_done;
+        self
+    }
+
     /// Advances `steps` time steps, handing every solution to `sink` with its step index;
     /// reports one unit of progress per step.
     pub fn run(

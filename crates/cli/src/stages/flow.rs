@@ -1,0 +1,832 @@
+//! The flow stage: from a `[flow]` case section to `flow.h5` (layout in `store::flow` and
+//! `docs/data-format.md`), its XDMF sidecar, the distributions CSV and the figures.
+//!
+//! Resuming: each stored step is written, atomically, as its own file in `NAME.h5.parts/`
+//! (with, for a transient run, the two time levels to restart from), next to a `fingerprint`
+//! file and `layout.h5` (mesh and tracking nodes). `--resume` keeps the parts when the
+//! fingerprint matches and continues after the last one; the finished `NAME.h5` is assembled
+//! from them, written atomically, and the folder removed. A finished file whose fingerprint
+//! matches the case is not recomputed.
+
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use flow::geometry::{ChannelGeometry, CouetteGeometry, MixerGeometry, RotorProfile};
+use flow::mesh::Mesh;
+use flow::solver::{FlowParams, QuasiSteadySolver, Solution, State, TransientSolver};
+use flow::{FlowError, Progress};
+
+use crate::cache::Fingerprint;
+use crate::case::{Case, FlowSection};
+use crate::error::InputError;
+use crate::store::flow::{
+    read_mesh, read_restart, read_step, step_name, write_distributions, write_mesh, write_restart,
+    write_step, write_step_summaries, xdmf, Distributions, StepRecord, StepSummary, StoredMesh,
+    TrackingMap, TrackingZone,
+};
+use crate::store::{self, write_attr, write_str_attr};
+
+/// Which geometry, with its checked parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Geometry {
+    /// The twin-rotor mixer section.
+    Mixer(MixerGeometry),
+    /// The circular Couette annulus.
+    Couette(CouetteGeometry),
+    /// The plane channel.
+    Channel(ChannelGeometry),
+}
+
+impl Geometry {
+    /// "mixer", "couette" or "channel".
+    pub fn name(&self) -> &'static str {
+        match self {
+            Geometry::Mixer(_) => "mixer",
+            Geometry::Couette(_) => "couette",
+            Geometry::Channel(_) => "channel",
+        }
+    }
+
+    /// Builds the mesh.
+    pub fn mesh(&self) -> Result<Mesh, FlowError> {
+        match self {
+            Geometry::Mixer(g) => g.mesh(),
+            Geometry::Couette(g) => g.mesh(),
+            Geometry::Channel(g) => g.mesh(),
+        }
+    }
+}
+
+/// Quasi-steady or transient.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// One inertia-free solve per rotor position.
+    QuasiSteady,
+    /// BDF2 time marching from the quasi-steady flow at t = 0.
+    Transient,
+}
+
+impl Mode {
+    /// "quasi-steady" or "transient".
+    pub fn name(self) -> &'static str {
+        match self {
+            Mode::QuasiSteady => "quasi-steady",
+            Mode::Transient => "transient",
+        }
+    }
+}
+
+/// The checked settings of a `[flow]` section.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FlowSettings {
+    /// The geometry.
+    pub geometry: Geometry,
+    /// The mode.
+    pub mode: Mode,
+    /// Fluid and iteration settings.
+    pub params: FlowParams,
+    /// Time between steps or positions, s.
+    pub dt: f64,
+    /// Steps or positions, t = k dt for k = 0 .. steps - 1.
+    pub steps: usize,
+    /// Store every k-th step.
+    pub store_every: usize,
+    /// Cell fields as f32.
+    pub single_precision: bool,
+}
+
+fn bad(field: &str, message: impl std::fmt::Display) -> anyhow::Error {
+    InputError::new(format!("flow.{field}: {message}")).into()
+}
+
+fn positive(field: &str, v: f64) -> Result<()> {
+    if !(v.is_finite() && v > 0.0) {
+        return Err(bad(field, format!("must be finite and > 0, got {v}")));
+    }
+    Ok(())
+}
+
+fn finite(field: &str, v: f64) -> Result<()> {
+    if !v.is_finite() {
+        return Err(bad(field, format!("must be finite, got {v}")));
+    }
+    Ok(())
+}
+
+fn range(field: &str, v: f64, lo: f64, hi: f64) -> Result<()> {
+    if !(v.is_finite() && v > lo && v <= hi) {
+        return Err(bad(field, format!("must lie in ({lo}, {hi}], got {v}")));
+    }
+    Ok(())
+}
+
+fn count(field: &str, v: usize, lo: usize, hi: usize) -> Result<()> {
+    if v < lo || v > hi {
+        return Err(bad(field, format!("must lie in {lo} ..= {hi}, got {v}")));
+    }
+    Ok(())
+}
+
+/// A geometry's own check, its field named under `flow.<geometry>.`.
+fn geometry_error(prefix: &str, e: FlowError) -> anyhow::Error {
+    match e {
+        FlowError::InvalidParameter { name, message } => {
+            InputError::new(format!("flow.{prefix}.{name}: {message}")).into()
+        }
+        FlowError::ImpossibleGeometry { name, message } => InputError::new(format!(
+            "flow.{prefix}.{name}: impossible geometry: {message}"
+        ))
+        .into(),
+        other => anyhow::Error::new(other).context(format!("flow.{prefix}")),
+    }
+}
+
+/// rpm to rad/s.
+fn rpm(v: f64) -> f64 {
+    v * 2.0 * PI / 60.0
+}
+
+impl FlowSettings {
+    /// Checks a `[flow]` section, naming the first bad field and its range.
+    pub fn resolve(s: &FlowSection) -> Result<Self> {
+        let mode = match s.mode.as_str() {
+            "quasi-steady" => Mode::QuasiSteady,
+            "transient" => Mode::Transient,
+            other => {
+                return Err(bad(
+                    "mode",
+                    format!("must be \"quasi-steady\" or \"transient\", got {other:?}"),
+                ))
+            }
+        };
+        range("power_law_index", s.power_law_index, 0.0, 2.0)?;
+        if s.power_law_index < 0.1 {
+            return Err(bad(
+                "power_law_index",
+                format!(
+                    "must lie in [0.1, 2] (the solver is validated for 0.2 ... 1), got {}",
+                    s.power_law_index
+                ),
+            ));
+        }
+        positive("consistency", s.consistency)?;
+        positive("shear_rate_min", s.shear_rate_min)?;
+        positive("shear_rate_max", s.shear_rate_max)?;
+        if s.shear_rate_max <= s.shear_rate_min {
+            return Err(bad(
+                "shear_rate_max",
+                format!(
+                    "must exceed shear_rate_min = {}, got {}",
+                    s.shear_rate_min, s.shear_rate_max
+                ),
+            ));
+        }
+        positive("density", s.density)?;
+        range("dt", s.dt, 0.0, 1e3)?;
+        count("store_every", s.store_every, 1, 1_000_000)?;
+        range("tolerance", s.tolerance, 0.0, 0.1)?;
+        if s.tolerance < 1e-13 {
+            return Err(bad(
+                "tolerance",
+                format!("must lie in [1e-13, 0.1], got {}", s.tolerance),
+            ));
+        }
+        count("max_iterations", s.max_iterations, 1, 100_000)?;
+        let geometry = match s.geometry.as_str() {
+            "mixer" => {
+                let m = &s.mixer;
+                range("mixer.resolution", m.resolution, 0.0, 10.0)?;
+                range(
+                    "mixer.land_half_angle_deg",
+                    m.land_half_angle_deg,
+                    0.0,
+                    89.0,
+                )?;
+                finite("mixer.rotor_speed_rpm", m.rotor_speed_rpm)?;
+                if m.rotor_speed_rpm == 0.0 {
+                    return Err(bad("mixer.rotor_speed_rpm", "must be non-zero"));
+                }
+                positive("mixer.speed_ratio", m.speed_ratio)?;
+                finite("mixer.left_tip_angle_deg", m.left_tip_angle_deg)?;
+                finite("mixer.right_tip_angle_deg", m.right_tip_angle_deg)?;
+                let g = MixerGeometry {
+                    rotor: RotorProfile {
+                        tip_radius: m.tip_radius,
+                        root_radius: m.root_radius,
+                        land_half_angle: m.land_half_angle_deg.to_radians(),
+                    },
+                    tip_clearance: m.tip_clearance,
+                    centre_distance: m.centre_distance,
+                    bridge_half_height: m.bridge_half_height,
+                    interface_fraction: m.interface_fraction,
+                    rotor_speed: rpm(m.rotor_speed_rpm),
+                    speed_ratio: m.speed_ratio,
+                    left_tip_angle: m.left_tip_angle_deg.to_radians(),
+                    right_tip_angle: m.right_tip_angle_deg.to_radians(),
+                    resolution: m.resolution,
+                };
+                // The rotor's own names are "rotor.tip_radius"...: report them as the case's.
+                g.validate().map_err(|e| match e {
+                    FlowError::InvalidParameter { name, message } => geometry_error(
+                        "mixer",
+                        FlowError::InvalidParameter {
+                            name: name.trim_start_matches("rotor.").to_string(),
+                            message,
+                        },
+                    ),
+                    e => geometry_error("mixer", e),
+                })?;
+                Geometry::Mixer(g)
+            }
+            "couette" => {
+                let c = &s.couette;
+                finite("couette.speed_rpm", c.speed_rpm)?;
+                for (f, v) in [
+                    ("n_radial_rotor", c.n_radial_rotor),
+                    ("n_radial_stator", c.n_radial_stator),
+                ] {
+                    count(&format!("couette.{f}"), v, 1, 10_000)?;
+                }
+                for (f, v) in [
+                    ("n_theta_rotor", c.n_theta_rotor),
+                    ("n_theta_stator", c.n_theta_stator),
+                ] {
+                    count(&format!("couette.{f}"), v, 8, 100_000)?;
+                }
+                let g = CouetteGeometry {
+                    r_inner: c.r_inner,
+                    r_outer: c.r_outer,
+                    r_interface: c.r_interface,
+                    omega: rpm(c.speed_rpm),
+                    n_radial_rotor: c.n_radial_rotor,
+                    n_radial_stator: c.n_radial_stator,
+                    n_theta_rotor: c.n_theta_rotor,
+                    n_theta_stator: c.n_theta_stator,
+                    ..Default::default()
+                };
+                g.validate().map_err(|e| geometry_error("couette", e))?;
+                Geometry::Couette(g)
+            }
+            "channel" => {
+                let c = &s.channel;
+                count("channel.n_x", c.n_x, 1, 100_000)?;
+                count("channel.n_y", c.n_y, 2, 100_000)?;
+                let g = ChannelGeometry {
+                    length: c.length,
+                    half_height: c.half_height,
+                    pressure_drop: c.pressure_drop,
+                    n_x: c.n_x,
+                    n_y: c.n_y,
+                    ..Default::default()
+                };
+                g.validate().map_err(|e| geometry_error("channel", e))?;
+                Geometry::Channel(g)
+            }
+            other => {
+                return Err(bad(
+                    "geometry",
+                    format!("must be \"mixer\", \"couette\" or \"channel\", got {other:?}"),
+                ))
+            }
+        };
+        let steps = if s.steps > 0 {
+            count("steps", s.steps, 1, 10_000_000)?;
+            s.steps
+        } else {
+            match &geometry {
+                Geometry::Mixer(g) => {
+                    let period = g.half_turn_period().ok_or_else(|| {
+                        bad(
+                            "steps",
+                            "is 0 (automatic: a half turn) but the geometry repeats after a \
+                             half turn only at speed_ratio = 1: set steps",
+                        )
+                    })?;
+                    ((period / s.dt).round() as usize).max(1)
+                }
+                _ => 1,
+            }
+        };
+        if mode == Mode::Transient && steps < 2 {
+            return Err(bad(
+                "steps",
+                format!("a transient run needs at least 2 levels, got {steps}"),
+            ));
+        }
+        let params = FlowParams {
+            consistency: s.consistency,
+            power_law_index: s.power_law_index,
+            shear_rate_min: s.shear_rate_min,
+            shear_rate_max: s.shear_rate_max,
+            density: s.density,
+            tolerance: s.tolerance,
+            max_iterations: s.max_iterations,
+            ..Default::default()
+        };
+        params
+            .validate()
+            .map_err(|e| InputError::new(format!("flow: {e}")))?;
+        Ok(Self {
+            geometry,
+            mode,
+            params,
+            dt: s.dt,
+            steps,
+            store_every: s.store_every,
+            single_precision: s.single_precision,
+        })
+    }
+
+    /// The solver steps that are stored, in order.
+    pub fn stored_steps(&self) -> Vec<usize> {
+        (0..self.steps).step_by(self.store_every).collect()
+    }
+}
+
+/// The fingerprint of everything the flow stage reads: its case section.
+pub fn fingerprint(section: &FlowSection) -> String {
+    Fingerprint::default().add_toml("flow", section).hex()
+}
+
+/// A solved step handed to a sink.
+pub struct SolvedStep<'a> {
+    /// Index among the stored steps.
+    pub stored: usize,
+    /// Solver step / position index.
+    pub step: usize,
+    /// Time, s.
+    pub time: f64,
+    /// The flow.
+    pub solution: &'a Solution,
+    /// For a transient run, the current and previous levels to restart from.
+    pub restart: Option<(&'a State, Option<&'a State>)>,
+}
+
+/// Where a resumed run starts.
+#[derive(Clone, Debug, Default)]
+pub struct ResumeFrom {
+    /// Stored steps already done.
+    pub stored_done: usize,
+    /// The restart levels of the last stored step (transient runs).
+    pub restart: Option<(State, Option<State>)>,
+}
+
+/// Turns a solver failure into a one-line error naming what diverged and what to try.
+fn solve_error(e: FlowError, step: usize, time: f64) -> anyhow::Error {
+    let hint = "try a larger shear_rate_min or power_law_index, more max_iterations, a looser \
+                tolerance, or (transient) a smaller dt";
+    match e {
+        e @ (FlowError::Diverged { .. }
+        | FlowError::NotConverged { .. }
+        | FlowError::LinearSolver { .. }) => {
+            anyhow::anyhow!("flow solve failed at step {step} (t = {time:.6e} s): {e}; {hint}")
+        }
+        e => anyhow::Error::new(e).context(format!("flow step {step}")),
+    }
+}
+
+/// Checks that every field of a solution is finite, naming the first bad field and cell.
+fn check_finite(sol: &Solution, step: usize, time: f64) -> Result<()> {
+    fn bad_cell(mut values: impl Iterator<Item = f64>) -> Option<usize> {
+        values.position(|v| !v.is_finite())
+    }
+    let checks = [
+        (
+            "velocity",
+            bad_cell(sol.velocity.iter().map(|u| u[0] + u[1])),
+        ),
+        ("pressure", bad_cell(sol.pressure.iter().copied())),
+        ("viscosity", bad_cell(sol.viscosity.iter().copied())),
+        ("stress", bad_cell(sol.stress.iter().copied())),
+    ];
+    for (name, cell) in checks {
+        if let Some(c) = cell {
+            let x = sol.cell_centre[c];
+            anyhow::bail!(
+                "flow diverged at step {step} (t = {time:.6e} s): {name} is not finite in cell {c} \
+                 at ({:.4e}, {:.4e}) m; try a larger shear_rate_min or power_law_index, or \
+                 (transient) a smaller dt",
+                x[0],
+                x[1]
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Solves the stored steps from `from` on, handing each to `sink`; `progress` sees every Picard
+/// iteration.
+pub fn solve(
+    settings: &FlowSettings,
+    mesh: Mesh,
+    from: ResumeFrom,
+    progress: &dyn Progress,
+    mut sink: impl FnMut(SolvedStep) -> Result<()>,
+) -> Result<()> {
+    let stored = settings.stored_steps();
+    let dt = settings.dt;
+    match settings.mode {
+        Mode::QuasiSteady => {
+            let mut solver = QuasiSteadySolver::new(mesh, settings.params.clone())
+                .map_err(|e| InputError::new(format!("flow: {e}")))?;
+            for (s, &k) in stored.iter().enumerate().skip(from.stored_done) {
+                let t = k as f64 * dt;
+                let sol = solver
+                    .solve_at_time(t, progress)
+                    .map_err(|e| solve_error(e, k, t))?;
+                check_finite(&sol, k, t)?;
+                sink(SolvedStep {
+                    stored: s,
+                    step: k,
+                    time: t,
+                    solution: &sol,
+                    restart: None,
+                })?;
+            }
+        }
+        Mode::Transient => {
+            let params = settings.params.clone();
+            let (mut solver, first) = match from.restart {
+                Some((current, previous)) if from.stored_done > 0 => {
+                    let k = stored[from.stored_done - 1];
+                    let solver = TransientSolver::new(mesh, params, dt, Some(current))
+                        .map_err(|e| InputError::new(format!("flow: {e}")))?
+                        .starting_at(k as f64 * dt)
+                        .resumed(previous, k);
+                    (solver, k + 1)
+                }
+                _ => {
+                    let mut qs = QuasiSteadySolver::new(mesh.clone(), params.clone())
+                        .map_err(|e| InputError::new(format!("flow: {e}")))?;
+                    let sol = qs
+                        .solve_at_time(0.0, progress)
+                        .map_err(|e| solve_error(e, 0, 0.0))?;
+                    check_finite(&sol, 0, 0.0)?;
+                    let state = sol.state();
+                    sink(SolvedStep {
+                        stored: 0,
+                        step: 0,
+                        time: 0.0,
+                        solution: &sol,
+                        restart: Some((&state, None)),
+                    })?;
+                    let solver = TransientSolver::new(mesh, params, dt, Some(state.clone()))
+                        .map_err(|e| InputError::new(format!("flow: {e}")))?
+                        .with_factors_of(qs);
+                    (solver, 1)
+                }
+            };
+            for k in first..settings.steps {
+                let t = k as f64 * dt;
+                let sol = solver.step(progress).map_err(|e| solve_error(e, k, t))?;
+                check_finite(&sol, k, t)?;
+                if k % settings.store_every == 0 {
+                    sink(SolvedStep {
+                        stored: k / settings.store_every,
+                        step: k,
+                        time: solver.time(),
+                        solution: &sol,
+                        restart: Some((solver.state(), solver.previous_state())),
+                    })?;
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Volume-weighted CDFs accumulated over cells and stored steps.
+#[derive(Clone, Debug)]
+pub struct CdfAccumulator {
+    lambda: Vec<f64>,
+    lambda_w: Vec<f64>,
+    stress: Vec<f64>,
+    stress_w: Vec<f64>,
+    total: f64,
+    sum_lambda: f64,
+    sum_stress: f64,
+    max_stress: f64,
+    means: Vec<f64>,
+}
+
+impl Default for CdfAccumulator {
+    fn default() -> Self {
+        // lambda in steps of 0.005; stress at 20 points per decade from 1e-2 to 1e9 Pa, the same
+        // grid in every file so that files for different n compare point by point.
+        let lambda: Vec<f64> = (0..=200).map(|i| i as f64 / 200.0).collect();
+        let stress: Vec<f64> = (0..=220)
+            .map(|i| 10f64.powf(-2.0 + i as f64 / 20.0))
+            .collect();
+        Self {
+            lambda_w: vec![0.0; lambda.len() + 1],
+            stress_w: vec![0.0; stress.len() + 1],
+            lambda,
+            stress,
+            total: 0.0,
+            sum_lambda: 0.0,
+            sum_stress: 0.0,
+            max_stress: 0.0,
+            means: Vec::new(),
+        }
+    }
+}
+
+impl CdfAccumulator {
+    /// Adds one step's cells, `area` the cell areas (m^2).
+    pub fn add(&mut self, lambda: &[f64], stress: &[f64], area: &[f64]) {
+        let mut step_l = 0.0;
+        let step_a: f64 = area.iter().sum();
+        for ((&l, &s), &a) in lambda.iter().zip(stress).zip(area) {
+            // Weight into the first grid point at or above the value: the CDF at grid point j
+            // is then the sum of the buckets up to j, exactly.
+            self.lambda_w[self.lambda.partition_point(|&g| g < l)] += a;
+            self.stress_w[self.stress.partition_point(|&g| g < s)] += a;
+            step_l += l * a;
+            self.sum_stress += s * a;
+            self.max_stress = self.max_stress.max(s);
+        }
+        self.total += step_a;
+        self.sum_lambda += step_l;
+        self.means.push(step_l / step_a);
+    }
+
+    /// The distributions.
+    pub fn finish(&self) -> Distributions {
+        let cdf = |w: &[f64], n: usize| -> Vec<f64> {
+            let mut acc = 0.0;
+            w[..n]
+                .iter()
+                .map(|x| {
+                    acc += x;
+                    acc / self.total
+                })
+                .collect()
+        };
+        Distributions {
+            lambda_cdf: cdf(&self.lambda_w, self.lambda.len()),
+            stress_cdf: cdf(&self.stress_w, self.stress.len()),
+            lambda: self.lambda.clone(),
+            stress: self.stress.clone(),
+            mean_lambda_per_step: self.means.clone(),
+            mean_lambda: self.sum_lambda / self.total,
+            mean_stress: self.sum_stress / self.total,
+            max_stress: self.max_stress,
+        }
+    }
+}
+
+/// What a flow run did.
+#[derive(Clone, Debug)]
+pub struct FlowOutcome {
+    /// The output was up to date: nothing was computed.
+    pub cached: bool,
+    /// Stored steps in the file.
+    pub stored: usize,
+    /// Stored steps found in the parts folder and kept (resume).
+    pub resumed: usize,
+    /// Cells of the mesh.
+    pub cells: usize,
+    /// Mean mixing index and largest stress (Pa) over the stored steps.
+    pub mean_lambda: f64,
+    /// Largest cell stress, Pa.
+    pub max_stress: f64,
+    /// Wall time of the solves, s.
+    pub solve_seconds: f64,
+}
+
+/// The parts folder of `out`.
+pub fn parts_dir(out: &Path) -> PathBuf {
+    let mut name = out.file_name().unwrap_or_default().to_os_string();
+    name.push(".parts");
+    out.with_file_name(name)
+}
+
+fn part_path(parts: &Path, s: usize) -> PathBuf {
+    parts.join(format!("step_{}.h5", step_name(s)))
+}
+
+/// Stored steps complete in `parts` (a contiguous run from 0).
+fn complete_parts(parts: &Path) -> usize {
+    let mut s = 0;
+    while store::is_hdf5(&part_path(parts, s)) && hdf5::File::open(part_path(parts, s)).is_ok() {
+        s += 1;
+    }
+    s
+}
+
+/// Options of a run.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RunOptions {
+    /// Keep the parts of an interrupted run with the same fingerprint.
+    pub resume: bool,
+    /// Stop after this many stored steps have been written (tests simulate a killed run).
+    pub stop_after: Option<usize>,
+}
+
+/// Runs the flow stage of `case` into `out`, `progress` seeing every Picard iteration and
+/// `bar` ticked once per stored step (its length set here).
+pub fn run(
+    case: &Case,
+    out: &Path,
+    options: RunOptions,
+    progress: &dyn Progress,
+    bar: &indicatif::ProgressBar,
+) -> Result<FlowOutcome> {
+    let settings = FlowSettings::resolve(&case.flow)?;
+    let fp = fingerprint(&case.flow);
+    if store::stored_fingerprint(out).as_deref() == Some(fp.as_str()) {
+        let f = crate::store::flow::FlowFile::open(out)?;
+        let d = f.distributions()?;
+        return Ok(FlowOutcome {
+            cached: true,
+            stored: f.n_steps(),
+            resumed: 0,
+            cells: f.mesh().n_cells(),
+            mean_lambda: d.mean_lambda,
+            max_stress: d.max_stress,
+            solve_seconds: 0.0,
+        });
+    }
+    let parts = parts_dir(out);
+    let fp_file = parts.join("fingerprint");
+    let keep = options.resume && std::fs::read_to_string(&fp_file).ok().as_deref() == Some(&fp);
+    if !keep {
+        if parts.exists() {
+            std::fs::remove_dir_all(&parts)
+                .with_context(|| format!("cannot clear {}", parts.display()))?;
+        }
+        std::fs::create_dir_all(&parts)
+            .with_context(|| format!("cannot create {}", parts.display()))?;
+        store::write_text_atomically(&fp_file, &fp)?;
+    }
+    let layout_path = parts.join("layout.h5");
+    let stored_total = settings.stored_steps().len();
+    let done = if store::is_hdf5(&layout_path) {
+        complete_parts(&parts).min(stored_total)
+    } else {
+        0
+    };
+    let mesh = settings
+        .geometry
+        .mesh()
+        .map_err(|e| geometry_error(settings.geometry.name(), e))?;
+    let stored_mesh = StoredMesh::from_mesh(&mesh);
+    let cells = mesh.n_cells();
+    let restart = if done > 0 && settings.mode == Mode::Transient {
+        let f = store::open(&part_path(&parts, done - 1))?;
+        Some(read_restart(&f)?)
+    } else {
+        None
+    };
+    bar.set_length(stored_total as u64);
+    bar.set_position(done as u64);
+    bar.reset_eta();
+    let started = Instant::now();
+    let mut map: Option<TrackingMap> = None;
+    let mut written = done;
+    let result = solve(
+        &settings,
+        mesh.clone(),
+        ResumeFrom {
+            stored_done: done,
+            restart,
+        },
+        progress,
+        |s| {
+            if options.stop_after.is_some_and(|n| written >= n) {
+                anyhow::bail!("stopped after {written} stored steps (as asked)");
+            }
+            if map.is_none() {
+                let m = TrackingMap::new(&mesh, s.solution)?;
+                if !store::is_hdf5(&layout_path) {
+                    store::write_atomically(&layout_path, "flow-layout", "", |f| {
+                        write_mesh(f, &stored_mesh, m.zones())
+                    })?;
+                }
+                map = Some(m);
+            }
+            let m = map.as_ref().expect("built above");
+            let rec = StepRecord::from_solution(s.step, s.time, &mesh, m, s.solution)?;
+            store::write_atomically(&part_path(&parts, s.stored), "flow-part", "", |f| {
+                write_step(f, "step", &rec, &stored_mesh, false)?;
+                if let Some((cur, prev)) = s.restart {
+                    write_restart(f, cur, prev)?;
+                }
+                Ok(())
+            })?;
+            written = s.stored + 1;
+            bar.set_position(written as u64);
+            Ok(())
+        },
+    );
+    let solve_seconds = started.elapsed().as_secs_f64();
+    result.with_context(|| {
+        format!(
+            "{} of {stored_total} stored steps are kept in {} (rerun with --resume to continue)",
+            written,
+            parts.display()
+        )
+    })?;
+    let d = assemble(case, &settings, &fp, out, &parts, stored_total)?;
+    std::fs::remove_dir_all(&parts).ok();
+    Ok(FlowOutcome {
+        cached: false,
+        stored: stored_total,
+        resumed: done,
+        cells,
+        mean_lambda: d.mean_lambda,
+        max_stress: d.max_stress,
+        solve_seconds,
+    })
+}
+
+/// Assembles the finished file from the parts; writes the XDMF sidecar and the CSV.
+fn assemble(
+    case: &Case,
+    settings: &FlowSettings,
+    fp: &str,
+    out: &Path,
+    parts: &Path,
+    stored_total: usize,
+) -> Result<Distributions> {
+    let layout = store::open(&parts.join("layout.h5"))?;
+    let (mesh, zones): (StoredMesh, Vec<TrackingZone>) = read_mesh(&layout)?;
+    let mut acc = CdfAccumulator::default();
+    let mut summary = StepSummary::default();
+    let mut dist = None;
+    store::write_stage_file(out, "flow", &case.to_toml(), fp, |f| {
+        write_str_attr(f, "geometry", settings.geometry.name())?;
+        write_str_attr(f, "mode", settings.mode.name())?;
+        write_attr(f, "power_law_index", settings.params.power_law_index)?;
+        write_attr(f, "consistency", settings.params.consistency)?;
+        write_attr(f, "dt", settings.dt)?;
+        write_attr(f, "store_every", settings.store_every as u64)?;
+        write_attr(f, "single_precision", settings.single_precision as u8)?;
+        write_mesh(f, &mesh, &zones)?;
+        let steps = f.create_group("steps")?;
+        for s in 0..stored_total {
+            let path = part_path(parts, s);
+            let part = store::open(&path)?;
+            let rec = read_step(&part.group("step")?, zones.len())
+                .with_context(|| format!("reading {}", path.display()))?;
+            write_step(
+                &steps,
+                &step_name(s),
+                &rec,
+                &mesh,
+                settings.single_precision,
+            )?;
+            summary.push(&rec, &mesh.cell_area);
+            let field = |n: &str| rec.field(n).expect("a stored field");
+            acc.add(field("lambda"), field("stress"), &mesh.cell_area);
+        }
+        write_step_summaries(&steps, &summary)?;
+        let d = acc.finish();
+        write_distributions(f, &d)?;
+        dist = Some(d);
+        Ok(())
+    })?;
+    let d = dist.expect("written above");
+    let h5_name = out
+        .file_name()
+        .map(|n| n.to_string_lossy().to_string())
+        .unwrap_or_default();
+    store::write_text_atomically(
+        &out.with_extension("xdmf"),
+        &xdmf(&h5_name, &mesh, &summary.time, settings.single_precision),
+    )?;
+    write_csv(&out.with_extension("csv"), &d)?;
+    Ok(d)
+}
+
+/// Writes the distributions as CSV: `quantity, value, cdf` (quantity `lambda` or `stress_pa`),
+/// then `mean_lambda` and `max_stress_pa` rows with an empty cdf.
+pub fn write_csv(path: &Path, d: &Distributions) -> Result<()> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(["quantity", "value", "cdf"])?;
+    for (v, c) in d.lambda.iter().zip(&d.lambda_cdf) {
+        w.write_record(["lambda", &format!("{v:e}"), &format!("{c:e}")])?;
+    }
+    for (v, c) in d.stress.iter().zip(&d.stress_cdf) {
+        w.write_record(["stress_pa", &format!("{v:e}"), &format!("{c:e}")])?;
+    }
+    w.write_record(["mean_lambda", &format!("{:e}", d.mean_lambda), ""])?;
+    w.write_record(["max_stress_pa", &format!("{:e}", d.max_stress), ""])?;
+    let text = String::from_utf8(w.into_inner()?)?;
+    store::write_text_atomically(path, &text)
+}
+
+/// Reports Picard iterations on an indicatif bar's message.
+pub struct BarProgress<'a>(pub &'a indicatif::ProgressBar);
+
+impl Progress for BarProgress<'_> {
+    fn iteration(&self, step: usize, iteration: usize, change: f64) {
+        if iteration % 5 == 0 {
+            self.0.set_message(format!(
+                "solve {step}: Picard {iteration}, change {change:.1e}"
+            ));
+        }
+    }
+}

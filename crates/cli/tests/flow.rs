@@ -1,0 +1,323 @@
+//! End-to-end tests of the flow stage on a small Couette annulus: the file and its layout, the
+//! XDMF sidecar, resuming a killed run, caching, bad input.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use dispmix_cli::case::Case;
+use dispmix_cli::stages::flow::{parts_dir, run, RunOptions};
+use dispmix_cli::store::flow::{FlowFile, CELL_FIELDS, NODE_INTERFACE};
+use flow::NoProgress;
+
+fn dispmix(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_dispmix"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the binary runs")
+}
+
+/// A 162-cell Couette case; `extra` lines go into `[flow]`.
+fn couette_toml(extra: &str) -> String {
+    // Keys set in `extra` replace the base ones.
+    let base: String = ["geometry = \"couette\"", "power_law_index = 0.5"]
+        .iter()
+        .filter(|line| {
+            let key = line.split(' ').next().unwrap();
+            !extra.lines().any(|l| l.starts_with(&format!("{key} ")))
+        })
+        .map(|l| format!("{l}\n"))
+        .collect();
+    format!(
+        "[flow]\n{base}{extra}\n\
+         [flow.couette]\nn_radial_rotor = 3\nn_radial_stator = 3\nn_theta_rotor = 24\n\
+         n_theta_stator = 30\n"
+    )
+}
+
+fn write_case(dir: &Path, text: &str) -> PathBuf {
+    let path = dir.join("case.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn flow_writes_a_readable_file_with_units_and_a_valid_xdmf() {
+    let dir = tempfile::tempdir().unwrap();
+    let case = write_case(
+        dir.path(),
+        &couette_toml("steps = 3\nsingle_precision = true"),
+    );
+    let out = dispmix(
+        &["flow", case.to_str().unwrap(), "--out", "f.h5"],
+        dir.path(),
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for name in ["f.h5", "f.xdmf", "f.csv", "f-maps.png", "f-cdf.png"] {
+        assert!(dir.path().join(name).exists(), "{name}: {stdout}");
+    }
+    assert!(!parts_dir(&dir.path().join("f.h5")).exists());
+
+    let path = dir.path().join("f.h5");
+    let file = FlowFile::open(&path).unwrap();
+    assert_eq!(file.n_steps(), 3);
+    assert_eq!(file.attr("geometry").unwrap(), "couette");
+    assert_eq!(file.number("power_law_index").unwrap(), 0.5);
+    let omega = file.mesh().zone_omega[1];
+    for i in 0..3 {
+        let t = file.tracking_step(i).unwrap();
+        assert!((t.time - i as f64 * 1e-3).abs() < 1e-15);
+        assert!((t.zone_angles[1] - omega * t.time).abs() < 1e-15);
+        for (zone, values) in file.tracking_zones().iter().zip(&t.values) {
+            assert_eq!(zone.nodes.len(), values.len());
+            assert!(values.iter().flatten().all(|v| v.is_finite()));
+        }
+    }
+    // Both zones have interface nodes: one per face on their side of the circle.
+    for (z, n) in [(0, 30), (1, 24)] {
+        let zone = &file.tracking_zones()[z];
+        assert_eq!(
+            zone.kind.iter().filter(|&&k| k == NODE_INTERFACE).count(),
+            n
+        );
+    }
+    let d = file.distributions().unwrap();
+    assert!((d.lambda_cdf.last().unwrap() - 1.0).abs() < 1e-12);
+    assert!(d.stress_cdf.windows(2).all(|w| w[1] >= w[0]));
+    assert!(d.mean_lambda > 0.0 && d.mean_lambda < 1.0);
+
+    // Every dataset has units and a description; cell fields are f32 as asked.
+    let h5 = hdf5::File::open(&path).unwrap();
+    let step = h5.group("steps/000002").unwrap();
+    for (name, units, _) in CELL_FIELDS {
+        let ds = step.dataset(name).unwrap();
+        let u: hdf5::types::VarLenUnicode = ds.attr("units").unwrap().read_scalar().unwrap();
+        assert_eq!(u.as_str(), units);
+        assert_eq!(ds.dtype().unwrap().size(), 4, "{name}");
+    }
+    for name in [
+        "mesh/vertices",
+        "mesh/cell_zone",
+        "tracking/zone_1/nodes",
+        "distributions/stress_cdf",
+    ] {
+        let ds = h5.dataset(name).unwrap();
+        assert!(
+            ds.attr("units").is_ok() && ds.attr("description").is_ok(),
+            "{name}"
+        );
+    }
+
+    // The XDMF references only datasets that exist, with the shapes it states.
+    let xdmf = std::fs::read_to_string(dir.path().join("f.xdmf")).unwrap();
+    let mut refs = 0;
+    for item in xdmf.split("<DataItem ").skip(1) {
+        let dims: Vec<usize> = item
+            .split("Dimensions=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap()
+            .split(' ')
+            .map(|d| d.parse().unwrap())
+            .collect();
+        let target = item.split('>').nth(1).unwrap().split('<').next().unwrap();
+        let ds_path = target
+            .strip_prefix("f.h5:/")
+            .expect("relative to the h5 file");
+        let ds = h5
+            .dataset(ds_path)
+            .unwrap_or_else(|_| panic!("{ds_path} missing"));
+        assert_eq!(ds.shape(), dims, "{ds_path}");
+        refs += 1;
+    }
+    assert_eq!(refs, 3 * (3 + CELL_FIELDS.len()));
+
+    // Unchanged case: cached.
+    let again = dispmix(
+        &["flow", case.to_str().unwrap(), "--out", "f.h5"],
+        dir.path(),
+    );
+    assert!(again.status.success());
+    assert!(String::from_utf8_lossy(&again.stdout).contains("cached"));
+}
+
+/// Runs `case` into `out`, stopping after `stop` stored steps when given.
+fn run_case(case: &Case, out: &Path, resume: bool, stop: Option<usize>) -> anyhow::Result<usize> {
+    let bar = indicatif::ProgressBar::hidden();
+    run(
+        case,
+        out,
+        RunOptions {
+            resume,
+            stop_after: stop,
+        },
+        &NoProgress,
+        &bar,
+    )
+    .map(|o| o.resumed)
+}
+
+/// A run killed after some stored steps and resumed gives the uninterrupted run's file: in the
+/// transient mode (restarted from the two stored levels) and the quasi-steady one (each position
+/// solved alone; the tolerance is tight so that the cold restart agrees to 1e-7).
+#[test]
+fn resume_after_a_kill_equals_an_uninterrupted_run() {
+    for mode in ["transient", "quasi-steady"] {
+        let dir = tempfile::tempdir().unwrap();
+        let toml = couette_toml(&format!(
+            "mode = \"{mode}\"\nsteps = 5\nstore_every = 2\ntolerance = 1e-10\ndt = 0.05"
+        ));
+        let case = Case::from_toml(&toml, "test").unwrap();
+        let whole = dir.path().join("whole.h5");
+        assert_eq!(run_case(&case, &whole, false, None).unwrap(), 0);
+        let part = dir.path().join("part.h5");
+        let err = run_case(&case, &part, false, Some(2)).unwrap_err();
+        assert!(format!("{err:#}").contains("--resume"), "{err:#}");
+        assert!(!part.exists() && parts_dir(&part).exists());
+        assert_eq!(run_case(&case, &part, true, None).unwrap(), 2, "{mode}");
+        assert!(!parts_dir(&part).exists());
+        let (a, b) = (
+            FlowFile::open(&whole).unwrap(),
+            FlowFile::open(&part).unwrap(),
+        );
+        assert_eq!(a.n_steps(), 3);
+        assert_eq!(a.times(), b.times());
+        for i in 0..3 {
+            let (ra, rb) = (a.step(i).unwrap(), b.step(i).unwrap());
+            for ((name, ..), (fa, fb)) in CELL_FIELDS.iter().zip(ra.cells.iter().zip(&rb.cells)) {
+                let scale = fa.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(1e-300);
+                let diff = fa
+                    .iter()
+                    .zip(fb)
+                    .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+                assert!(
+                    diff <= 1e-7 * scale,
+                    "{mode} step {i} {name}: {diff:e} of {scale:e}"
+                );
+            }
+        }
+        // Without --resume the parts are discarded and the run starts over.
+        let err = run_case(&case, &dir.path().join("p2.h5"), false, Some(1)).unwrap_err();
+        assert!(format!("{err:#}").contains("1 of 3"), "{err:#}");
+        assert_eq!(
+            run_case(&case, &dir.path().join("p2.h5"), false, None).unwrap(),
+            0
+        );
+    }
+}
+
+#[test]
+fn bad_flow_input_exits_2_naming_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        ("geometry = \"cube\"", "flow.geometry"),
+        ("mode = \"steady\"", "flow.mode"),
+        ("power_law_index = 0.0", "flow.power_law_index"),
+        ("store_every = 0", "flow.store_every"),
+        ("dt = -1.0", "flow.dt"),
+        ("shear_rate_max = 1e-3", "flow.shear_rate_max"),
+        ("mode = \"transient\"\nsteps = 1", "flow.steps"),
+        ("bogus = 1", "bogus"),
+    ];
+    for (extra, needle) in cases {
+        let case = write_case(dir.path(), &couette_toml(extra));
+        let out = dispmix(
+            &["flow", case.to_str().unwrap(), "--out", "bad.h5"],
+            dir.path(),
+        );
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{extra}: {stderr}");
+        assert!(stderr.contains(needle), "{extra}: {stderr}");
+        assert!(!dir.path().join("bad.h5").exists());
+    }
+    let case = write_case(
+        dir.path(),
+        "[flow]\ngeometry = \"couette\"\n[flow.couette]\nr_interface = 0.3\n",
+    );
+    let out = dispmix(
+        &["flow", case.to_str().unwrap(), "--out", "bad.h5"],
+        dir.path(),
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("flow.couette.r_interface"), "{stderr}");
+    let case = write_case(dir.path(), "[flow.mixer]\ncentre_distance = 0.5\n");
+    let out = dispmix(&["case", "check", case.to_str().unwrap()], dir.path());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("flow.mixer.centre_distance"), "{stderr}");
+}
+
+#[test]
+fn case_init_writes_each_geometry() {
+    let dir = tempfile::tempdir().unwrap();
+    for g in ["mixer", "couette", "channel"] {
+        let name = format!("{g}.toml");
+        let out = dispmix(&["case", "init", "--geometry", g, "-o", &name], dir.path());
+        assert!(out.status.success());
+        let case = Case::load(&dir.path().join(&name)).unwrap();
+        assert_eq!(case.flow.geometry, g);
+        let mut expect = Case::default();
+        expect.flow.geometry = g.into();
+        assert_eq!(case, expect, "{g}");
+        let out = dispmix(&["case", "check", &name], dir.path());
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let out = dispmix(&["case", "init", "--geometry", "cube"], dir.path());
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn flow_cdf_draws_several_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut names = Vec::new();
+    for n in ["0.4", "0.8"] {
+        let toml = couette_toml("steps = 1")
+            .replace("power_law_index = 0.5", &format!("power_law_index = {n}"));
+        let case = write_case(dir.path(), &toml);
+        let name = format!("n{n}.h5");
+        let out = dispmix(
+            &["flow", case.to_str().unwrap(), "--out", &name, "-q"],
+            dir.path(),
+        );
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        names.push(name);
+    }
+    let out = dispmix(
+        &["flow-cdf", &names[0], &names[1], "--out", "fig4.png"],
+        dir.path(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(dir.path().join("fig4.png").metadata().unwrap().len() > 10_000);
+    // A smaller n thins the fluid where it shears most: a lower mean stress.
+    let d: Vec<f64> = names
+        .iter()
+        .map(|n| {
+            FlowFile::open(&dir.path().join(n))
+                .unwrap()
+                .distributions()
+                .unwrap()
+                .mean_stress
+        })
+        .collect();
+    assert!(d[0] < d[1], "{d:?}");
+}
