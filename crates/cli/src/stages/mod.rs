@@ -1,6 +1,7 @@
 //! The stages as the pipeline runs them: each turns a case section and upstream files into its
 //! results.
 
+pub mod flow;
 pub mod fpt;
 pub mod pbe;
 pub mod track;
