@@ -14,6 +14,13 @@ mod preset;
 pub use preset::Preset;
 mod dem;
 pub use dem::{DemSection, RampSection};
+mod flow;
+mod track;
+
+pub use self::flow::{
+    case_toml_for_geometry, ChannelSection, CouetteSection, FlowSection, MixerSection,
+};
+pub use self::track::{track_case_toml, TrackSection};
 
 /// A whole case file.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -21,10 +28,14 @@ pub use dem::{DemSection, RampSection};
 pub struct Case {
     /// The DEM campaign of agglomerate breakup.
     pub dem: DemSection,
+    /// The flow stage.
+    pub flow: FlowSection,
     /// The first-passage-time breakup-frequency stage.
     pub fpt: FptSection,
     /// The population balance stage.
     pub pbe: PbeSection,
+    /// The tracking stage.
+    pub track: TrackSection,
 }
 
 /// `[fpt]`: breakup frequency against critical stress from the tracers' stress histories (paper
@@ -284,7 +295,7 @@ pub fn default_case_toml() -> String {
         let items: Vec<String> = v.iter().map(|x| format!("{x:e}")).collect();
         format!("[{}]", items.join(", "))
     };
-    format!(
+    let mut text = format!(
         r#"# dispmix case file. Every key is optional; the values below are the defaults
 # (the paper's values where the paper gives them: Frungieri et al., Chem. Eng. Sci. 2022).
 # Unknown keys are rejected. Relative paths are resolved against this file's folder.
@@ -364,7 +375,12 @@ out_of_range = "{oor}"            # "clamp" (use the end value, warn) or "error"
         f_conf = f.confidence,
         f_seed = f.seed,
         dem = dem::dem_toml(),
-    )
+    );
+    text.push('\n');
+    text.push_str(&flow::flow_case_toml("mixer"));
+    text.push('\n');
+    text.push_str(&track_case_toml());
+    text
 }
 
 #[cfg(test)]

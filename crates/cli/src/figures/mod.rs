@@ -2,12 +2,14 @@
 //! system font is needed).
 
 mod dem;
+mod flow;
 mod fpt;
 mod pbe;
 
 use std::sync::Once;
 
 pub use self::dem::{dem_figure_paths, dem_figures};
+pub use self::flow::{flow_cdf, flow_maps};
 pub use self::fpt::{fpt_figure, FrequencyCurve};
 pub use self::pbe::pbe_figure;
 

@@ -2,5 +2,7 @@
 //! results.
 
 pub mod dem;
+pub mod flow;
 pub mod fpt;
 pub mod pbe;
+pub mod track;

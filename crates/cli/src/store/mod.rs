@@ -9,6 +9,7 @@
 //! over the target. A killed run leaves either the old file or the new one, never half of one.
 
 mod dem;
+pub mod flow;
 mod fpt;
 mod pbe;
 mod track;
