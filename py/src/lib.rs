@@ -416,20 +416,42 @@ fn run_cli(py: Python<'_>, argv: Vec<String>) -> i32 {
 
 /// Runs the whole study; see `dispmix.run`.
 #[pyfunction]
-#[pyo3(signature = (case_json = None, case_path = None, out_dir = "dispmix-out".to_string(), quiet = true))]
+#[pyo3(signature = (case_json = None, case_path = None, out_dir = "dispmix-out".to_string(), quiet = true, preset = None))]
 fn run_study(
     py: Python<'_>,
     case_json: Option<String>,
     case_path: Option<std::path::PathBuf>,
     out_dir: String,
     quiet: bool,
+    preset: Option<String>,
 ) -> PyResult<String> {
-    use dispmix_cli::case::Case;
+    use dispmix_cli::case::{Case, Preset};
+    let given = case_json.is_some() || case_path.is_some();
+    let preset = match preset.as_deref() {
+        None if given => Preset::Paper,
+        None => Preset::Quick,
+        Some("quick") => Preset::Quick,
+        Some("paper") => Preset::Paper,
+        Some(other) => {
+            return Err(InvalidArgumentError::new_err(format!(
+                "preset: must be \"quick\" or \"paper\", got {other:?}"
+            )))
+        }
+    };
     let result = py.detach(|| -> anyhow::Result<String> {
         let (case, label) = match (case_json, case_path) {
-            (Some(json), _) => (Case::from_json(&json)?, "case from Python".to_string()),
-            (None, Some(path)) => (Case::load(&path)?, path.display().to_string()),
-            (None, None) => (Case::default(), "built-in default case".to_string()),
+            (Some(json), _) => (
+                preset.case_from_json(&json)?,
+                format!("case from Python (preset {})", preset.name()),
+            ),
+            (None, Some(path)) => (
+                Case::load_with_preset(Some(&path), preset)?,
+                format!("{} (preset {})", path.display(), preset.name()),
+            ),
+            (None, None) => (
+                preset.case(None)?,
+                format!("built-in {} preset", preset.name()),
+            ),
         };
         let verbosity = if quiet {
             dispmix_cli::Verbosity::Quiet

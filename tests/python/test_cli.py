@@ -52,7 +52,10 @@ def test_console_script_and_exit_codes(tmp_path):
 
 
 def test_run_from_python_with_a_dict_and_caching(tmp_path):
-    case = {"pbe": {"classes": 20, "initial_size": 20, "times_count": 10, "hamaker": [9.66e-20]}}
+    case = {
+        "study": {"stages": ["pbe"]},
+        "pbe": {"classes": 20, "initial_size": 20, "times_count": 10, "hamaker": [9.66e-20]},
+    }
     out = dispmix.run(case, tmp_path / "study")
     assert (out / "pbe.h5").exists() and (out / "figures" / "fig11_pbe.png").exists()
     stamp = (out / "pbe.h5").stat().st_mtime_ns

@@ -15,7 +15,7 @@ fn small_case(dir: &Path, extra: &str) -> std::path::PathBuf {
     let path = dir.join("case.toml");
     std::fs::write(
         &path,
-        format!("[pbe]\nclasses = 30\ninitial_size = 30\ntimes_count = 20\n{extra}\n"),
+        format!("[study]\nstages = [\"pbe\"]\n[pbe]\nclasses = 30\ninitial_size = 30\ntimes_count = 20\n{extra}\n"),
     )
     .unwrap();
     path
@@ -46,7 +46,7 @@ fn bad_input_exits_2_with_a_one_line_cause() {
     let dir = tempfile::tempdir().unwrap();
     let cases = [
         ("clases = 3", "clases"),
-        ("atol = \"tiny\"", "line 5, column 8: invalid type"),
+        ("atol = \"tiny\"", "line 7, column 8: invalid type"),
         ("rtol = 5.0", "pbe.rtol"),
         ("hamaker = [0.0]", "pbe.hamaker[0]"),
         (

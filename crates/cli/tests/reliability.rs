@@ -16,7 +16,7 @@ fn small_case(dir: &Path) -> PathBuf {
     let path = dir.join("case.toml");
     std::fs::write(
         &path,
-        "[pbe]\nclasses = 40\ninitial_size = 40\ntimes_count = 20\n",
+        "[study]\nstages = [\"pbe\"]\n[pbe]\nclasses = 40\ninitial_size = 40\ntimes_count = 20\n",
     )
     .unwrap();
     path

@@ -33,13 +33,16 @@ __all__ = [
 ]
 
 
-def run(case=None, out_dir="dispmix-out", *, quiet=True):
-    """Run the whole study (every stage that exists so far) into the folder ``out_dir``.
+def run(case=None, out_dir="dispmix-out", *, preset=None, quiet=True):
+    """Run the whole study into the folder ``out_dir``, as ``dispmix run`` does.
 
-    ``case`` is ``None`` (the built-in default case), a path to a TOML case file, or a dict with
-    the case file's structure (``{"pbe": {"classes": 50, "rates": {...}}}``); unknown keys are
-    rejected. Stages whose inputs are unchanged since the last run in ``out_dir`` are not
-    recomputed. Returns the output folder as a ``pathlib.Path``.
+    ``case`` is ``None`` (the built-in ``quick`` preset), a path to a TOML case file, or a dict
+    with the case file's structure (``{"pbe": {"classes": 50}, "study": {"stages": ["pbe"]}}``);
+    unknown keys are rejected. ``preset`` (``"quick"`` or ``"paper"``) is the starting point the
+    case overrides: ``quick`` by default without a case, ``paper`` (every default) with one.
+    Stages whose inputs are unchanged since the last run in ``out_dir`` are not recomputed, and
+    an interrupted run resumes. Returns the output folder as a ``pathlib.Path``; its
+    ``summary.json`` holds each stage's time and key figures.
 
     Raises :class:`InvalidArgumentError` for a bad case (the message names the field) and
     :class:`DispmixError` when a stage fails.
@@ -52,9 +55,9 @@ def run(case=None, out_dir="dispmix-out", *, quiet=True):
 
     out = os.fspath(out_dir)
     if case is None:
-        run_study(out_dir=out, quiet=quiet)
+        run_study(out_dir=out, quiet=quiet, preset=preset)
     elif isinstance(case, dict):
-        run_study(case_json=json.dumps(case), out_dir=out, quiet=quiet)
+        run_study(case_json=json.dumps(case), out_dir=out, quiet=quiet, preset=preset)
     else:
-        run_study(case_path=os.fspath(case), out_dir=out, quiet=quiet)
+        run_study(case_path=os.fspath(case), out_dir=out, quiet=quiet, preset=preset)
     return pathlib.Path(out)

@@ -113,6 +113,7 @@ def run_study(
     case_path: Optional[str] = None,
     out_dir: str = "dispmix-out",
     quiet: bool = True,
+    preset: Optional[str] = None,
 ) -> str:
     """Run the whole study; see ``dispmix.run``. Returns the summary (JSON text)."""
 

@@ -11,7 +11,9 @@ use serde::{Deserialize, Serialize};
 use crate::error::InputError;
 
 mod preset;
+mod study;
 pub use preset::Preset;
+pub use study::{study_case_toml, StudySection, STAGES};
 mod dem;
 pub use dem::{DemSection, RampSection};
 mod flow;
@@ -26,16 +28,18 @@ pub use self::track::{track_case_toml, TrackSection};
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Case {
-    /// The DEM campaign of agglomerate breakup.
-    pub dem: DemSection,
     /// The flow stage.
     pub flow: FlowSection,
-    /// The first-passage-time breakup-frequency stage.
-    pub fpt: FptSection,
-    /// The population balance stage.
-    pub pbe: PbeSection,
     /// The tracking stage.
     pub track: TrackSection,
+    /// The first-passage-time breakup-frequency stage.
+    pub fpt: FptSection,
+    /// The DEM campaign of agglomerate breakup.
+    pub dem: DemSection,
+    /// The population balance stage.
+    pub pbe: PbeSection,
+    /// How `dispmix run` chains the stages.
+    pub study: StudySection,
 }
 
 /// `[fpt]`: breakup frequency against critical stress from the tracers' stress histories (paper
@@ -380,6 +384,8 @@ out_of_range = "{oor}"            # "clamp" (use the end value, warn) or "error"
     text.push_str(&flow::flow_case_toml("mixer"));
     text.push('\n');
     text.push_str(&track_case_toml());
+    text.push('\n');
+    text.push_str(&study_case_toml());
     text
 }
 

@@ -1,5 +1,5 @@
 //! Presets: named starting points for a case. `paper` is the paper's scale (the defaults of
-//! every field); `quick` shrinks the study so that `dispmix run` finishes end to end in minutes
+//! every field, and the paper's mesh); `quick` shrinks the study so that `dispmix run` finishes end to end in minutes
 //! on a laptop while keeping the paper's qualitative results. A case file given with a preset
 //! overrides the preset field by field.
 
@@ -10,7 +10,7 @@ use super::{Case, InputError};
 pub enum Preset {
     /// Minutes on two cores: coarse mesh, fewer rotor positions, tracers and DEM runs.
     Quick,
-    /// The paper's scale: every field at its default.
+    /// The paper's scale: every field at its default, the mesh at the paper's ~180k cells.
     Paper,
 }
 
@@ -19,7 +19,7 @@ impl Preset {
     pub fn overlay(self) -> &'static str {
         match self {
             Preset::Quick => QUICK,
-            Preset::Paper => "",
+            Preset::Paper => PAPER,
         }
     }
 
@@ -33,11 +33,29 @@ impl Preset {
 
     /// The preset's case, overridden by the case file `text` (named `origin` in errors) if given.
     pub fn case(self, file: Option<(&str, &str)>) -> Result<Case, InputError> {
+        let user = match file {
+            Some((origin, text)) => {
+                // Parse the file on its own first, for errors with its line and column.
+                Case::from_toml(text, origin)?;
+                Some(toml::from_str(text).expect("checked above"))
+            }
+            None => None,
+        };
+        self.overridden_by(user)
+    }
+
+    /// The preset's case, overridden by a case given as JSON text (the Python API's dicts).
+    pub fn case_from_json(self, text: &str) -> Result<Case, InputError> {
+        Case::from_json(text)?;
+        let value: serde_json::Value = serde_json::from_str(text).expect("checked above");
+        let user = <toml::Table as serde::Deserialize>::deserialize(value)
+            .map_err(|e| InputError::new(format!("case: {e}")))?;
+        self.overridden_by(Some(user))
+    }
+
+    fn overridden_by(self, user: Option<toml::Table>) -> Result<Case, InputError> {
         let mut table: toml::Table = toml::from_str(self.overlay()).expect("presets parse");
-        if let Some((origin, text)) = file {
-            // Parse the file on its own first, for errors with its line and column.
-            Case::from_toml(text, origin)?;
-            let user: toml::Table = toml::from_str(text).expect("checked above");
+        if let Some(user) = user {
             merge(&mut table, user);
         }
         let text = toml::to_string(&table).expect("tables serialise");
@@ -58,8 +76,33 @@ fn merge(base: &mut toml::Table, over: toml::Table) {
     }
 }
 
-/// The quick preset. Stages not listed run at their defaults.
+/// The quick preset. Fields not listed keep their defaults (the paper's values).
 const QUICK: &str = r#"
+[flow]
+dt = 0.02                 # 3.6 degrees of rotor turn between positions: 50 per half-turn
+
+[flow.mixer]
+resolution = 1.0          # ~20k cells
+
+[track]
+tracers = 1900
+periods = 2.0
+
+[dem]
+sizes = [12, 24]
+structures = 2
+orientations = 1
+
+[dem.ramp]
+stress_rate = 4e6         # Pa/s
+hold_steps = 2000
+"#;
+
+/// The paper preset: the paper's mesh (183,680 cells in the paper; resolution 3 gives ~180k).
+/// Every other field's default is already the paper's value.
+const PAPER: &str = r#"
+[flow.mixer]
+resolution = 3.0
 "#;
 
 #[cfg(test)]
@@ -76,7 +119,9 @@ mod tests {
 
     #[test]
     fn presets_resolve_and_paper_is_the_defaults() {
-        assert_eq!(Preset::Paper.case(None).unwrap(), Case::default());
+        let mut paper = Case::default();
+        paper.flow.mixer.resolution = 3.0;
+        assert_eq!(Preset::Paper.case(None).unwrap(), paper);
         Preset::Quick.case(None).unwrap();
         let c = Preset::Paper
             .case(Some((
