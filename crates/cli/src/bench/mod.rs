@@ -2,6 +2,7 @@
 //! the same run. Benchmarks are never timed assertions; they print (a table, or JSON).
 
 mod pbe;
+mod sd;
 mod track;
 
 use anyhow::Result;
@@ -14,6 +15,8 @@ pub enum Stage {
     Pbe,
     /// The tracking stage: first-passage-time analysis and Shepard interpolation at the size.
     Track,
+    /// Stokesian-dynamics DEM: time per step over N, faer's Cholesky beside LAPACK's dpotrf.
+    Sd,
 }
 
 /// One measured figure.
@@ -52,6 +55,7 @@ pub fn run(stage: Stage, json: bool, quick: bool) -> Result<()> {
     let report = match stage {
         Stage::Pbe => pbe::bench(quick)?,
         Stage::Track => track::bench(quick)?,
+        Stage::Sd => sd::bench(quick)?,
     };
     if json {
         println!("{}", serde_json::to_string_pretty(&report)?);
@@ -114,4 +118,37 @@ pub(crate) fn median_seconds<T>(
     }
     times.sort_by(f64::total_cmp);
     (times[times.len() / 2], last)
+}
+
+/// Runs a Python reference script (with `$DISPMIX_PYTHON`, else `python3`), passing `input` as
+/// JSON on standard input, and parses the JSON it prints.
+pub(crate) fn run_python_script(
+    script: &str,
+    input: &serde_json::Value,
+) -> Result<serde_json::Value> {
+    use anyhow::Context;
+    use std::io::Write;
+    use std::process::{Command, Stdio};
+    let python = std::env::var("DISPMIX_PYTHON").unwrap_or_else(|_| "python3".into());
+    let mut child = Command::new(&python)
+        .args(["-c", script])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .with_context(|| format!("cannot start {python}"))?;
+    child
+        .stdin
+        .take()
+        .expect("stdin is piped")
+        .write_all(input.to_string().as_bytes())?;
+    let output = child.wait_with_output()?;
+    if !output.status.success() {
+        let err = String::from_utf8_lossy(&output.stderr);
+        anyhow::bail!(
+            "{python} failed (is scipy installed?): {}",
+            err.lines().last().unwrap_or("")
+        );
+    }
+    Ok(serde_json::from_slice(&output.stdout)?)
 }

@@ -2,10 +2,7 @@
 //! our Adams-Moulton and exact solvers beside scipy's LSODA and VODE-Adams on the same equations and
 //! tolerances; and P = 100 000 classes with the ternary kernel.
 
-use std::io::Write;
-use std::process::{Command, Stdio};
-
-use anyhow::{Context, Result};
+use anyhow::Result;
 use pbe::{Method, PbeProblem};
 
 use super::{median_seconds, Report, Row};
@@ -179,26 +176,5 @@ fn scipy_reference(
         "atol": atol,
         "repeat": repeat,
     });
-    let python = std::env::var("DISPMIX_PYTHON").unwrap_or_else(|_| "python3".into());
-    let mut child = Command::new(&python)
-        .args(["-c", SCIPY_SCRIPT])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .with_context(|| format!("cannot start {python}"))?;
-    child
-        .stdin
-        .take()
-        .expect("stdin is piped")
-        .write_all(input.to_string().as_bytes())?;
-    let output = child.wait_with_output()?;
-    if !output.status.success() {
-        let err = String::from_utf8_lossy(&output.stderr);
-        anyhow::bail!(
-            "{python} failed (is scipy installed?): {}",
-            err.lines().last().unwrap_or("")
-        );
-    }
-    Ok(serde_json::from_slice(&output.stdout)?)
+    super::run_python_script(SCIPY_SCRIPT, &input)
 }

@@ -14,8 +14,8 @@ use crate::case::Case;
 use crate::error::InputError;
 use crate::figures;
 use crate::stages::dem::campaign::{
-    merge_parts, run_fingerprint, run_many, write_campaign_file, write_run_files,
-    CampaignProgress, Shard,
+    merge_parts, run_fingerprint, run_many, write_campaign_file, write_run_files, CampaignProgress,
+    Shard,
 };
 use crate::stages::dem::{simulate_run, DemAnalysis, DemSettings, RunRecord, RunSpec};
 
@@ -79,7 +79,15 @@ pub fn run(action: DemAction, quiet: bool) -> Result<()> {
             orientation,
             hamaker,
             out,
-        } => single(&Case::load(&case)?, n, structure, orientation, hamaker, &out, quiet),
+        } => single(
+            &Case::load(&case)?,
+            n,
+            structure,
+            orientation,
+            hamaker,
+            &out,
+            quiet,
+        ),
         DemAction::Campaign {
             case,
             out,
@@ -122,9 +130,10 @@ fn single(
         return Err(InputError::new(format!("--n: must be at least 3, got {n}")).into());
     }
     if orientation > 2 {
-        return Err(
-            InputError::new(format!("--orientation: must be 0, 1 or 2, got {orientation}")).into(),
-        );
+        return Err(InputError::new(format!(
+            "--orientation: must be 0, 1 or 2, got {orientation}"
+        ))
+        .into());
     }
     if !(hamaker > 0.0 && hamaker < 1e-16) {
         return Err(
@@ -143,7 +152,13 @@ fn single(
     };
     let rec = simulate_run(&settings, &spec, &mut observer)?;
     bar.finish_and_clear();
-    write_run_files(out, case, &settings, &rec, &run_fingerprint(&case.dem, &spec))?;
+    write_run_files(
+        out,
+        case,
+        &settings,
+        &rec,
+        &run_fingerprint(&case.dem, &spec),
+    )?;
     if !quiet {
         print_run(&rec, started.elapsed().as_secs_f64());
         println!(

@@ -34,7 +34,10 @@ pub fn dem_figures(runs: &[RunRecord], analysis: &DemAnalysis, paths: &[PathBuf;
         let label = format!("A_H = {:.3e} J", h.hamaker);
         fig8.push(Series {
             label: label.clone(),
-            points: points.iter().map(|&(x, s)| (x, s * scale / h.hamaker)).collect(),
+            points: points
+                .iter()
+                .map(|&(x, s)| (x, s * scale / h.hamaker))
+                .collect(),
             fit: None,
         });
         fig7.push(Series {
@@ -182,7 +185,10 @@ fn fragment_pdfs(
             if let Some(p) = pdf {
                 chart.draw_series((0..p.fraction.len()).map(|k| {
                     Rectangle::new(
-                        [(p.edges[k] + 0.01, 0.0), (p.edges[k + 1] - 0.01, p.fraction[k])],
+                        [
+                            (p.edges[k] + 0.01, 0.0),
+                            (p.edges[k + 1] - 0.01, p.fraction[k]),
+                        ],
                         BLUE.mix(0.6).filled(),
                     )
                 }))?;

@@ -193,7 +193,7 @@ mod tests {
     #[test]
     fn t_distribution_matches_closed_forms() {
         let pi = std::f64::consts::PI;
-        for &t in &[-30.0, -2.0, -0.3, 0.0, 0.7, 1.0, 5.0, 100.0] {
+        for &t in &[-30.0f64, -2.0, -0.3, 0.0, 0.7, 1.0, 5.0, 100.0] {
             let cauchy = 0.5 + t.atan() / pi;
             assert!((student_t_cdf(t, 1.0) - cauchy).abs() < 1e-14, "t {t}");
             let nu2 = 0.5 + t / (2.0 * (2.0 + t * t).sqrt());
