@@ -331,5 +331,40 @@ pub fn run_index(case: &Case, index: usize, runs_dir: &Path) -> Result<PathBuf> 
     Ok(run_path(runs_dir, &spec))
 }
 
+/// Every run of a case read back from `runs_dir` (after [`run_index`] ran each one, on any
+/// executor), by index; then [`write_campaign_file`] writes the campaign file. Errors, naming
+/// the first few, when runs are missing or were computed with another model.
+pub fn collect_runs(case: &Case, runs_dir: &Path) -> Result<Vec<RunRecord>> {
+    let settings = DemSettings::resolve(&case.dem)?;
+    let specs = settings.runs();
+    let missing: Vec<&RunSpec> = specs
+        .iter()
+        .filter(|s| {
+            store::stored_fingerprint(&run_path(runs_dir, s)).as_deref()
+                != Some(run_fingerprint(&case.dem, s).as_str())
+        })
+        .collect();
+    if !missing.is_empty() {
+        let shown: Vec<String> = missing.iter().take(5).map(|s| s.file_stem()).collect();
+        return Err(InputError::new(format!(
+            "{}: {} of {} runs are missing or from another model ({}{})",
+            runs_dir.display(),
+            missing.len(),
+            specs.len(),
+            shown.join(", "),
+            if missing.len() > 5 { ", ..." } else { "" }
+        ))
+        .into());
+    }
+    specs
+        .iter()
+        .map(|s| {
+            let mut rec = store::read_run(&run_path(runs_dir, s))?;
+            rec.result.snapshots.clear();
+            Ok(rec)
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests;

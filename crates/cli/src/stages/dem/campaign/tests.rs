@@ -246,6 +246,16 @@ fn a_rerun_skips_finished_runs_and_redoes_changed_or_broken_ones() {
     let again = run_many(&case, &settings, &mine, &runs_dir, &sim, &Silent).unwrap();
     assert_eq!((again.computed, again.reused), (1, 7));
 
+    // The other shard's runs are missing: collecting the whole campaign from the folder fails,
+    // and succeeds once they are there.
+    let err = collect_runs(&case, &runs_dir).unwrap_err().to_string();
+    assert!(err.contains("8 of 16 runs are missing"), "{err}");
+    let rest = Shard { index: 0, count: 2 }.select(&settings.runs());
+    run_many(&case, &settings, &rest, &runs_dir, &sim, &Silent).unwrap();
+    let all = collect_runs(&case, &runs_dir).unwrap();
+    assert_eq!(all.len(), 16);
+    assert!(all.iter().enumerate().all(|(k, r)| r.spec.index == k));
+
     // A model change recomputes everything; growing the campaign's lists does not.
     let mut grown = case.clone();
     grown.dem.sizes.push(24);
