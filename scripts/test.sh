@@ -13,6 +13,10 @@ cargo test --quiet
 echo "== cargo test --release (flow convergence orders)"
 cargo test --release --quiet -p dispmix-flow
 
+# The DEM's slope-convergence and far-field-reuse tests run thousands of steps: release only.
+echo "== cargo test --release (sd DEM)"
+cargo test --release --quiet -p dispmix-sd
+
 echo "== build and install the wheel"
 python -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps .
 

@@ -67,8 +67,10 @@
 //! # The protocol and the stable-distribution criterion
 //!
 //! See [`ShearRamp`]: the stress rises linearly; the first breakup is the first step at whose
-//! end the bond graph has more than one connected component, and `sigma_cr` is the stress of
-//! that step. The stress is then held. The fragment distribution is stable, and the run ends,
+//! end the bond graph has more than one connected component and keeps more than one for the
+//! next [`ShearRamp::confirm_steps`] steps (near the pull-off a bond can break and van der Waals
+//! pull the piece back into contact a few steps later: such a healed split is not a breakup);
+//! `sigma_cr` is the stress of that step. The stress is then held. The fragment distribution is stable, and the run ends,
 //! when the sorted list of fragment sizes has not changed for
 //! [`ShearRamp::hold_steps_stable`] consecutive steps (a fragment that splits again, or two
 //! that re-aggregate, restart the count).

@@ -69,6 +69,17 @@ fn positive_finite(name: &str, value: f64, unit: &str) -> Result<(), SdError> {
 }
 
 impl DemParams {
+    /// The hydrodynamic settings of a run: the lubrication gap floored at the minimum approach
+    /// distance `l_0 / a`, overlaps tolerated up to `max_overlap`.
+    pub(crate) fn hydro(&self) -> crate::hydro::HydroParams {
+        crate::hydro::HydroParams {
+            lubrication_cutoff: self.lubrication_cutoff,
+            min_gap: self.contact.min_approach / self.contact.radius,
+            overlap_tolerance: self.max_overlap,
+            parallelism: self.parallelism,
+        }
+    }
+
     /// Checks every field, naming the first bad one and its allowed range (contact fields as
     /// `contact.<field>`).
     pub fn validate(&self) -> Result<(), SdError> {
@@ -127,8 +138,12 @@ impl DemParams {
 /// sigma(t) = sigma(t_b) = sigma_cr                   after it,
 /// ```
 ///
-/// and `gdot = sigma/mu`. The run ends when the sorted fragment sizes have not changed for
-/// `hold_steps_stable` steps after the first breakup (equilibrium), or at `max_time`.
+/// and `gdot = sigma/mu`. The first breakup is a split of the bond graph that lasts: `t_b` is the
+/// end of the first step after which the graph has more than one component and keeps more than
+/// one for the next `confirm_steps` steps (a split that heals within them, when van der Waals
+/// pulls the piece back into contact, is not a breakup and the ramp goes on). The run ends when
+/// the sorted fragment sizes have not changed for `hold_steps_stable` steps after the first
+/// breakup (equilibrium), or at `max_time`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ShearRamp {
     /// Shape of the velocity gradient, `gradient[i][j] = du_i/dx_j` (any scale; default simple
@@ -141,6 +156,10 @@ pub struct ShearRamp {
     /// Slope of the ramp `d sigma/dt`, Pa/s (default 1e6: 0.2 MPa after 0.2 s = 2e4 steps).
     /// Non-negative; zero only with a positive `initial_stress` (a constant stress).
     pub stress_rate: f64,
+    /// Steps a split of the bond graph must last (never healing back to one fragment) to count
+    /// as the first breakup (default 200 = 2 ms at the default `dt`, a strain of 0.4 at 0.2 MPa
+    /// and 1e3 Pa s). 0 counts every split at once.
+    pub confirm_steps: usize,
     /// Steps after the first breakup during which the sorted fragment sizes must stay unchanged
     /// for the distribution to count as at equilibrium (default 10_000 = 0.1 s at the default
     /// `dt`, a strain of 20 at 0.2 MPa and 1e3 Pa s). At least 1.
@@ -162,6 +181,7 @@ impl Default for ShearRamp {
             gradient: SIMPLE_SHEAR,
             initial_stress: 0.0,
             stress_rate: 1e6,
+            confirm_steps: 200,
             hold_steps_stable: 10_000,
             max_time: 1.0,
             record_every: 100,

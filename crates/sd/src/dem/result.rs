@@ -44,14 +44,16 @@ pub struct Snapshot {
 #[derive(Clone, Debug, PartialEq)]
 pub struct BreakupResult {
     /// Stress at the first breakup, Pa: the imposed stress of the step at whose end the bond
-    /// graph first had more than one component. `None` if none happened before `max_time` (or
-    /// before the observer stopped the run).
+    /// graph split into more than one component, for good (it did not heal back to one within
+    /// [`ShearRamp::confirm_steps`](super::ShearRamp)). `None` if none happened before
+    /// `max_time` (or before the observer stopped the run).
     pub critical_stress: Option<f64>,
     /// Time of the first breakup, s.
     pub breakup_time: Option<f64>,
     /// The time history (see [`HistoryRow`]).
     pub history: Vec<HistoryRow>,
-    /// Fragment sizes right after the first breakup, descending (empty if none).
+    /// Fragment sizes right after the first breakup (at `breakup_time`), descending (empty if
+    /// none).
     pub fragments_first: Vec<usize>,
     /// Fragment sizes at the end of the run, descending (at equilibrium when `equilibrium`).
     pub fragments_final: Vec<usize>,

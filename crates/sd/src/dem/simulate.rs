@@ -46,6 +46,16 @@ fn snapshot(state: &DemState, fragments: &[Vec<usize>], time: f64, stress: f64) 
     }
 }
 
+/// A split of the bond graph waiting for its confirmation as the first breakup.
+struct Pending {
+    step: usize,
+    time: f64,
+    stress: f64,
+    sizes: Vec<usize>,
+    row: HistoryRow,
+    snapshot: Snapshot,
+}
+
 /// See [`super::simulate_breakup`].
 pub(crate) fn run(
     positions_in_a: &[[f64; 3]],
@@ -86,6 +96,7 @@ pub(crate) fn run(
         out.fragments_first = last_sizes.clone();
     }
     let mut stable = 0usize;
+    let mut pending: Option<Pending> = None;
     let mut strain = 0.0;
     let mut stress = ramp.stress_at(0.0);
     let mut grad = [[0.0; 3]; 3];
@@ -110,26 +121,38 @@ pub(crate) fn run(
             frags = state.fragments();
         }
         let now = sizes(&frags);
-        match held {
-            None if frags.len() > 1 => {
-                held = Some(stress);
-                out.critical_stress = Some(stress);
-                out.breakup_time = Some(t_end);
-                out.fragments_first = now.clone();
-                out.history.push(row(&state, &frags, t_end, stress, strain));
-                out.snapshots.push(snapshot(&state, &frags, t_end, stress));
-                last_sizes = now;
-                stable = 0;
+        match (held, &pending) {
+            (None, None) if frags.len() > 1 => {
+                pending = Some(Pending {
+                    step: out.steps,
+                    time: t_end,
+                    stress,
+                    sizes: now.clone(),
+                    row: row(&state, &frags, t_end, stress, strain),
+                    snapshot: snapshot(&state, &frags, t_end, stress),
+                });
             }
-            None => {}
-            Some(_) => {
+            (None, Some(_)) if frags.len() == 1 => pending = None,
+            (None, _) => {}
+            (Some(_), _) => {
                 if now == last_sizes {
                     stable += 1;
                 } else {
                     stable = 0;
-                    last_sizes = now;
+                    last_sizes = now.clone();
                 }
             }
+        }
+        if let Some(p) = pending.take_if(|p| out.steps >= p.step + ramp.confirm_steps) {
+            held = Some(p.stress);
+            out.critical_stress = Some(p.stress);
+            out.breakup_time = Some(p.time);
+            out.fragments_first = p.sizes;
+            out.history.push(p.row);
+            out.snapshots.push(p.snapshot);
+            // The hold counts from the present distribution.
+            last_sizes = now;
+            stable = 0;
         }
         let done = held.is_some() && stable >= ramp.hold_steps_stable;
         if ramp.snapshot_every > 0 && out.steps % ramp.snapshot_every == 0 && !done {

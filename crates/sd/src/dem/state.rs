@@ -6,7 +6,7 @@ use crate::aggregate::radius_of_gyration;
 use crate::contact::{fragments, update, Bond, ContactModel, PairKinematics};
 use crate::error::SdError;
 use crate::hydro::mobility_problem::decompose_gradient;
-use crate::hydro::{GrandResistance, HydroParams};
+use crate::hydro::GrandResistance;
 
 /// What one step did to the bonds.
 #[derive(Clone, Copy, Debug, Default)]
@@ -89,12 +89,6 @@ impl DemState {
                 }
             }
         }
-        let hydro = HydroParams {
-            lubrication_cutoff: params.lubrication_cutoff,
-            min_gap: params.contact.min_approach / a,
-            overlap_tolerance: params.max_overlap,
-            parallelism: params.parallelism,
-        };
         // Pair search reach, centre distance over a: contact plus the van der Waals cutoff.
         let reach = 2.0 + model.vdw().cutoff() / a;
         let mut state = Self {
@@ -111,7 +105,7 @@ impl DemState {
             rel: vec![0.0; 6 * n],
             u: vec![[0.0; 3]; n],
             w: vec![[0.0; 3]; n],
-            engine: GrandResistance::new(n, hydro)?,
+            engine: GrandResistance::new(n, params.hydro())?,
             cells: CellList::new(reach),
             steps: 0,
             far_field_refresh: params.far_field_refresh,

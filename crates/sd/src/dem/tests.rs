@@ -4,7 +4,7 @@ use super::state::DemState;
 use super::*;
 use crate::aggregate::{generate, AggregateParams};
 use crate::hydro::mobility_problem::tests::rigid_body_motion;
-use crate::hydro::{GrandResistance, HydroParams};
+use crate::hydro::GrandResistance;
 
 fn never(_: &DemProgress) -> ControlFlow<()> {
     ControlFlow::Continue(())
@@ -19,6 +19,12 @@ fn line(x: &[[f64; 3]]) -> (f64, f64) {
     )
 }
 
+/// The JKR equilibrium overlap of the contact model, over the radius.
+fn equilibrium_overlap_in_a(params: &DemParams) -> f64 {
+    let m = params.contact.resolve().unwrap();
+    m.jkr().equilibrium_overlap() / m.radius()
+}
+
 #[test]
 fn bonded_doublet_in_shear_turns_as_a_rigid_body() {
     // Low stress (100 Pa), so that no spring reaches its limit; mu = 10 Pa s keeps the steps
@@ -28,22 +34,10 @@ fn bonded_doublet_in_shear_turns_as_a_rigid_body() {
         far_field_refresh: 1,
         ..DemParams::default()
     };
-    let a = params.contact.radius;
     let gdot = 100.0 / params.viscosity;
     let g = [[0.0, gdot, 0.0], [0.0; 3], [0.0; 3]];
-    let hydro = HydroParams {
-        lubrication_cutoff: params.lubrication_cutoff,
-        min_gap: params.contact.min_approach / a,
-        overlap_tolerance: params.max_overlap,
-        ..HydroParams::default()
-    };
-    let delta0 = params
-        .contact
-        .resolve()
-        .unwrap()
-        .jkr()
-        .equilibrium_overlap()
-        / a;
+    let hydro = params.hydro();
+    let delta0 = equilibrium_overlap_in_a(&params);
     for phi0 in [0.0f64, 0.7, 2.3] {
         let (c, s) = (phi0.cos(), phi0.sin());
         let x0 = [[-c, -s, 0.0], [c, s, 0.0]];
@@ -284,22 +278,65 @@ fn critical_stress(x: &[[f64; 3]], params: &DemParams, rate: f64) -> f64 {
     r.critical_stress.expect("breaks before max_time")
 }
 
+/// Angular velocity `w_z` of the rigid, force- and torque-free doublet at contact with its axis
+/// at `phi` from the flow, in `u_x = y` (units of a and mu).
+fn rigid_doublet_spin(params: &DemParams, phi: f64) -> f64 {
+    let half = 1.0 - 0.5 * equilibrium_overlap_in_a(params);
+    let x = [
+        [-half * phi.cos(), -half * phi.sin(), 0.0],
+        [half * phi.cos(), half * phi.sin(), 0.0],
+    ];
+    let hydro = params.hydro();
+    let mut gr = GrandResistance::new(2, hydro).unwrap();
+    gr.update(&x, true).unwrap();
+    rigid_body_motion(&gr.dense_matrix(), &x, &crate::dem::SIMPLE_SHEAR)[5]
+}
+
 #[test]
 #[cfg_attr(debug_assertions, ignore)]
 fn critical_stress_converges_as_the_ramp_slope_halves() {
-    let x = small_agglomerate(12, 0);
+    // A bonded doublet along the flow turns in the shear on a Jeffery orbit and breaks at the
+    // first tension peak (axis along the extension, every half turn) where the flow pulls
+    // harder than the contact holds. So sigma_cr lies between the quasi-static threshold
+    // sigma* and sigma* + r T/2, T = 2 pi mu / (sigma sqrt(w_0 w_90)) the period of the orbit
+    // at that stress: the spread over slopes is bounded by a bound that halves with the slope.
+    // (Larger agglomerates restructure all along the ramp, so their sigma_cr depends on the
+    // strain and hence on the slope over a wider range: docs/dem.md.)
+    let x = [[-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]];
     let params = DemParams::default();
-    let rates = [2e6, 1e6, 5e5, 2.5e5];
+    let (w0, w90) = (
+        rigid_doublet_spin(&params, 0.0),
+        rigid_doublet_spin(&params, std::f64::consts::FRAC_PI_2),
+    );
+    let rates = [8e5, 4e5, 2e5, 1e5, 5e4];
     let s: Vec<f64> = rates
         .iter()
         .map(|&r| critical_stress(&x, &params, r))
         .collect();
-    let diffs: Vec<f64> = s.windows(2).map(|w| (w[1] - w[0]).abs() / w[1]).collect();
+    let half_turn =
+        |sigma: f64| std::f64::consts::PI * params.viscosity / (sigma * (w0 * w90).sqrt());
+    let bounds: Vec<f64> = rates
+        .iter()
+        .zip(&s)
+        .map(|(r, &sk)| r * half_turn(sk))
+        .collect();
+    let finest = s[s.len() - 1];
     println!(
-        "ramp slopes {rates:?} Pa/s: sigma_cr {s:?} Pa, successive relative differences {diffs:?}"
+        "doublet (w_0 = {w0:.4}, w_90 = {w90:.4} per unit shear rate), ramp slopes {rates:?} \
+         Pa/s: sigma_cr {s:?} Pa; overshoot bounds r T/2 {bounds:?} Pa"
     );
-    assert!(diffs[2] < diffs[0], "differences do not shrink: {diffs:?}");
-    assert!(diffs[2] < 0.05, "{diffs:?}");
+    for k in 0..s.len() {
+        // Both lie in [sigma*, sigma* + r_k T_k/2] (the finest has the smallest bound).
+        assert!(
+            (s[k] - finest).abs() <= bounds[k],
+            "slope {}: sigma_cr {} vs {finest}, bound {}",
+            rates[k],
+            s[k],
+            bounds[k]
+        );
+    }
+    // At the finest slope the bound, hence the slope dependence, is a few per cent.
+    assert!(bounds[s.len() - 1] < 0.03 * finest, "{bounds:?}");
 }
 
 #[test]
@@ -342,7 +379,8 @@ fn far_field_reuse_error_is_small_against_a_refresh_every_step() {
         .map(|(p, q)| (0..3).map(|c| (p[c] - q[c]).powi(2)).sum::<f64>().sqrt())
         .fold(0.0, f64::max);
     println!(
-        "far field every 10 steps vs every step over 3000 steps: largest position difference          {err:.3e} a, largest displacement {moved:.3e} a, ratio {:.3e}; slips {} vs {}",
+        "far field every 10 steps vs every step over 3000 steps: largest position difference \
+         {err:.3e} a, largest displacement {moved:.3e} a, ratio {:.3e}; slips {} vs {}",
         err / moved,
         r1.plastic_slips,
         r10.plastic_slips
