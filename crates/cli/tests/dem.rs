@@ -27,7 +27,7 @@ fn ok(out: Output) -> String {
 
 const TINY: &str = "[dem]\nsizes = [4, 5]\nstructures = 1\norientations = 1\n\
 hamaker = [0.966e-20]\nrecord_every = 10\n\
-[dem.ramp]\nstress_rate = 1e9\nhold_steps = 10\nmax_time = 1e-3\n";
+[dem.ramp]\nstress_rate = 1e9\nconfirm_steps = 5\nhold_steps = 10\nmax_time = 1e-3\n";
 
 #[test]
 fn tiny_campaign_shards_merge_resume_and_single() {

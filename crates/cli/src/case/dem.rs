@@ -81,6 +81,9 @@ pub struct RampSection {
     /// Slope of the ramp, Pa/s (default 1e6: 0.2 MPa after 0.2 s), >= 0 (0 only with a positive
     /// initial_stress).
     pub stress_rate: f64,
+    /// Steps a split of the bond graph must last (not healing back to one fragment) to count as
+    /// the first breakup (default 200 = 2 ms at dt = 1e-5 s); 0 counts every split at once.
+    pub confirm_steps: usize,
     /// Steps the sorted fragment sizes must stay unchanged after the first breakup for the run
     /// to end at equilibrium (default 10000), >= 1.
     pub hold_steps: usize,
@@ -93,6 +96,7 @@ impl Default for RampSection {
         Self {
             initial_stress: 0.0,
             stress_rate: 1e6,
+            confirm_steps: 200,
             hold_steps: 10_000,
             max_time: 1.0,
         }
@@ -129,6 +133,7 @@ record_every = {rec}           # history row every this many steps
 [dem.ramp]
 initial_stress = {s0:e}         # stress at t = 0, Pa
 stress_rate = {rate:e}          # slope of the ramp, Pa/s
+confirm_steps = {confirm}           # steps a split must last to count as the first breakup
 hold_steps = {hold}           # steps the fragment sizes must stay unchanged after the first breakup
 max_time = {tmax:e}               # longest simulated time of a run, s
 "#,
@@ -149,6 +154,7 @@ max_time = {tmax:e}               # longest simulated time of a run, s
         rec = d.record_every,
         s0 = r.initial_stress,
         rate = r.stress_rate,
+        confirm = r.confirm_steps,
         hold = r.hold_steps,
         tmax = r.max_time,
     )

@@ -186,6 +186,7 @@ impl DemSettings {
             gradient,
             initial_stress: s.ramp.initial_stress,
             stress_rate: s.ramp.stress_rate,
+            confirm_steps: s.ramp.confirm_steps,
             hold_steps_stable: s.ramp.hold_steps,
             max_time: s.ramp.max_time,
             record_every: s.record_every,
