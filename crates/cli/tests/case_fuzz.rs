@@ -2,6 +2,7 @@
 //! panic; and every error on a resolved section names a field.
 
 use dispmix_cli::case::Case;
+use dispmix_cli::stages::dem::DemSettings;
 use dispmix_cli::stages::fpt::FptSettings;
 use dispmix_cli::stages::pbe::PbeSettings;
 use proptest::prelude::*;
@@ -36,6 +37,20 @@ const KEYS: &[&str] = &[
     "resamples",
     "confidence",
     "seed",
+    "sizes",
+    "structures",
+    "orientations",
+    "viscosity",
+    "dt",
+    "far_field_refresh",
+    "flow",
+    "stress_rate",
+    "initial_stress",
+    "confirm_steps",
+    "hold_steps",
+    "max_time",
+    "record_every",
+    "snapshot_every",
     "bogus",
 ];
 
@@ -68,7 +83,14 @@ fn line() -> impl Strategy<Value = String> {
 }
 
 fn case_text() -> impl Strategy<Value = String> {
-    let section = prop::sample::select(vec!["[pbe]", "[pbe.rates]", "[fpt]", "[flow]"]);
+    let section = prop::sample::select(vec![
+        "[pbe]",
+        "[pbe.rates]",
+        "[fpt]",
+        "[dem]",
+        "[dem.ramp]",
+        "[flow]",
+    ]);
     prop::collection::vec((section, prop::collection::vec(line(), 0..6)), 0..4).prop_map(|secs| {
         let mut seen = std::collections::HashSet::new();
         secs.into_iter()
@@ -105,6 +127,9 @@ proptest! {
             }
             if let Err(e) = FptSettings::resolve(&case.fpt) {
                 prop_assert!(e.to_string().starts_with("fpt."), "{}", e);
+            }
+            if let Err(e) = DemSettings::resolve(&case.dem) {
+                prop_assert!(e.to_string().starts_with("dem."), "{}", e);
             }
         }
     }
