@@ -15,6 +15,7 @@ use crate::stages::pbe::{PbeRun, PbeSettings};
 use crate::{bench, figures, store};
 
 mod flow;
+mod track;
 
 /// dispmix: how filler agglomerates break up in an internal mixer, from the flow to the
 /// population balance.
@@ -48,6 +49,18 @@ enum Command {
         /// Continue an interrupted run from its last stored step.
         #[arg(long)]
         resume: bool,
+    },
+    /// The tracking stage: tracers through a stored flow (--flow) or beside the quasi-steady
+    /// solver of the case's [flow] section; positions, stress and lambda histories.
+    Track {
+        /// Case file (TOML) whose [track] section sets the tracers; the default case when omitted.
+        case: Option<PathBuf>,
+        /// Flow file written by `dispmix flow`; without it the flow is solved in-process.
+        #[arg(long)]
+        flow: Option<PathBuf>,
+        /// Output HDF5 file (also NAME-trajectories.png and NAME-stress.png).
+        #[arg(long, short, default_value = "track.h5")]
+        out: PathBuf,
     },
     /// Stress CDFs of several flow files in one figure (the paper's Fig. 4).
     FlowCdf {
@@ -230,6 +243,7 @@ fn run_command(cli: Cli) -> Result<()> {
                 FptSettings::resolve(&c.fpt)?;
                 PbeSettings::resolve(&c.pbe)?;
                 crate::stages::flow::FlowSettings::resolve(&c.flow)?;
+                crate::stages::track::TrackSettings::resolve(&c.track)?;
                 print!("{}", c.to_toml());
                 Ok(())
             }
@@ -244,6 +258,9 @@ fn run_command(cli: Cli) -> Result<()> {
             flow::flow_command(&load_case(case.as_deref())?, &out, resume, quiet)
         }
         Command::FlowCdf { files, out } => flow::flow_cdf_command(&files, &out, quiet),
+        Command::Track { case, flow, out } => {
+            track::track_command(&load_case(case.as_deref())?, flow.as_deref(), &out, quiet)
+        }
     }
 }
 

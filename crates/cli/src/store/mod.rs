@@ -21,7 +21,9 @@ use hdf5::{Group, Location};
 
 pub use self::fpt::{read_frequency_table, write_fpt, write_frequency_table, FptTable};
 pub use self::pbe::{read_pbe, write_pbe, StoredPbeRun};
-pub use self::track::{read_stress_histories, write_track, StressHistories};
+pub use self::track::{
+    read_stress_histories, write_track, write_track_run, StressHistories, TrackTable,
+};
 
 use crate::error::InputError;
 

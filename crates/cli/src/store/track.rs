@@ -1,18 +1,20 @@
 //! `/track`: tracer histories, written by the tracking stage and read by the `fpt` stage.
 //!
 //! ```text
-//! /track                attrs: dt (s), tracers (N), samples (S)
+//! /track                attrs: dt (s), tracers (N), samples (S), put_backs, scheme, substeps,
+//!                              seed, source ("stored" | "in-process"), flow (the flow file read)
 //! /track/time           (S,)        s    sample times
 //! /track/stress         (N, S)      Pa   mu * gdot felt by each tracer
 //! /track/mixing_index   (N, S)      1    lambda (0 rotation, 0.5 shear, 1 elongation)
 //! /track/position       (N, S, 2)   m    x, y of each tracer
+//! /track/put_backs      (N,)        1    times each tracer was put back into the fluid
 //! ```
 
 use std::path::Path;
 
 use anyhow::Result;
 
-use super::{open, read_1d, write_1d, write_2d, write_attr, Meta};
+use super::{open, read_1d, write_1d, write_2d, write_attr, write_str_attr, Meta};
 use crate::error::InputError;
 
 /// Tracer stress histories, as the `fpt` stage needs them.
@@ -70,6 +72,81 @@ pub fn write_track(
             },
         )?;
     }
+    Ok(())
+}
+
+/// A tracking run as stored: tracer-major histories on a uniform record grid.
+#[derive(Clone, Copy, Debug)]
+pub struct TrackTable<'a> {
+    /// Record times, s (uniform).
+    pub time: &'a [f64],
+    /// Positions, m, `(N, S, 2)` row-major.
+    pub position: &'a [f64],
+    /// Stress `mu gdot`, Pa, `(N, S)`.
+    pub stress: &'a [f64],
+    /// Mixing index, `(N, S)`.
+    pub mixing_index: &'a [f64],
+    /// Put-backs per tracer.
+    pub put_backs: &'a [u32],
+    /// Integrator name.
+    pub scheme: &'a str,
+    /// Scheme steps per record.
+    pub substeps: usize,
+    /// Seed of the initial positions.
+    pub seed: u64,
+    /// "stored" or "in-process".
+    pub source: &'a str,
+    /// The flow file read (empty in-process).
+    pub flow: &'a str,
+}
+
+/// Writes the `/track` group of a tracking run into an open file.
+pub fn write_track_run(file: &hdf5::File, t: &TrackTable) -> Result<()> {
+    let tracers = t.put_backs.len();
+    let samples = t.time.len();
+    let dt = if samples > 1 {
+        t.time[1] - t.time[0]
+    } else {
+        0.0
+    };
+    write_track(file, dt, t.stress, Some(t.mixing_index), tracers)?;
+    let g = file.group("track")?;
+    // The real record times (write_track's are k dt from 0).
+    g.unlink("time")?;
+    write_1d(
+        &g,
+        "time",
+        t.time,
+        Meta {
+            units: "s",
+            description: "sample times (uniform, from the flow's first step)",
+        },
+    )?;
+    let view = ndarray::ArrayView3::from_shape((tracers, samples, 2), t.position)?;
+    let ds = g.new_dataset_builder().with_data(view).create("position")?;
+    write_str_attr(&ds, "units", "m")?;
+    write_str_attr(
+        &ds,
+        "description",
+        "x, y of each tracer (rows) at each sample",
+    )?;
+    let ds = g
+        .new_dataset_builder()
+        .with_data(t.put_backs)
+        .create("put_backs")?;
+    write_str_attr(&ds, "units", "1")?;
+    write_str_attr(
+        &ds,
+        "description",
+        "times each tracer was put back into the fluid after integration error carried it out",
+    )?;
+    let total: u64 = t.put_backs.iter().map(|&n| u64::from(n)).sum();
+    write_attr(&g, "put_backs", total)?;
+    write_str_attr(&g, "scheme", t.scheme)?;
+    write_attr(&g, "substeps", t.substeps as u64)?;
+    write_attr(&g, "seed", t.seed)?;
+    write_str_attr(&g, "source", t.source)?;
+    write_str_attr(&g, "flow", t.flow)?;
     Ok(())
 }
 

@@ -14,6 +14,7 @@
 mod coupling;
 mod domain;
 mod periodic;
+pub mod stage;
 
 use std::f64::consts::TAU;
 

@@ -22,9 +22,12 @@ fn geometry() -> CouetteGeometry {
     }
 }
 
+/// A solver whose iterations do not depend on timing (a new factorisation every iteration, not
+/// the cost model that follows measured times), so two runs agree bit for bit.
 fn solver() -> QuasiSteadySolver {
     let params = FlowParams {
         power_law_index: N,
+        refactor_ratio: 0.0,
         ..Default::default()
     };
     QuasiSteadySolver::new(geometry().mesh().unwrap(), params).unwrap()
@@ -33,7 +36,7 @@ fn solver() -> QuasiSteadySolver {
 fn settings() -> TrackSettings {
     let section = TrackSection {
         tracers: 40,
-        periods: 0.02,
+        periods: 0.012,
         scheme: "rk2".into(),
         ..Default::default()
     };

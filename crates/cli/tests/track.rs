@@ -1,0 +1,146 @@
+//! End-to-end tests of `dispmix track`: flow -> track -> fpt on a small Couette case, the
+//! in-process path, caching and bad input.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn dispmix(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_dispmix"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the binary runs")
+}
+
+fn ok(out: &Output) -> String {
+    assert!(
+        out.status.success(),
+        "{}\n{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// A 162-cell Couette cell (inner cylinder at 30 rpm: one revolution in 2 s) stored at 11
+/// positions 4 ms apart, and 30 tracers over 0.02 revolutions (11 records).
+const CASE: &str =
+    "[flow]\ngeometry = \"couette\"\npower_law_index = 0.5\ndt = 0.004\nsteps = 11\n\
+[flow.couette]\nn_radial_rotor = 3\nn_radial_stator = 3\nn_theta_rotor = 24\nn_theta_stator = 30\n\
+[track]\ntracers = 30\nperiods = 0.02\n\
+[fpt]\nstress_min = 10.0\nstress_max = 1e5\ncount = 20\nresamples = 20\n";
+
+#[test]
+fn track_chains_from_flow_into_fpt() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(d.join("case.toml"), CASE).unwrap();
+    ok(&dispmix(&["flow", "case.toml", "--out", "flow.h5"], d));
+    let text = ok(&dispmix(
+        &[
+            "track",
+            "case.toml",
+            "--flow",
+            "flow.h5",
+            "--out",
+            "track.h5",
+        ],
+        d,
+    ));
+    assert!(text.contains("30 tracers x 11 records"), "{text}");
+    assert!(text.contains("put-backs"), "{text}");
+    // The file: shapes, units, the put-back count.
+    let f = hdf5::File::open(d.join("track.h5")).unwrap();
+    let g = f.group("track").unwrap();
+    assert_eq!(
+        f.dataset("track/position").unwrap().shape(),
+        vec![30, 11, 2]
+    );
+    assert_eq!(f.dataset("track/stress").unwrap().shape(), vec![30, 11]);
+    assert_eq!(f.dataset("track/put_backs").unwrap().shape(), vec![30]);
+    let units: hdf5::types::VarLenUnicode = f
+        .dataset("track/stress")
+        .unwrap()
+        .attr("units")
+        .unwrap()
+        .read_scalar()
+        .unwrap();
+    assert_eq!(units.as_str(), "Pa");
+    let total: u64 = g.attr("put_backs").unwrap().read_scalar().unwrap();
+    let per: Vec<u32> = f.dataset("track/put_backs").unwrap().read_raw().unwrap();
+    assert_eq!(total, per.iter().map(|&n| u64::from(n)).sum::<u64>());
+    let stress: Vec<f64> = f.dataset("track/stress").unwrap().read_raw().unwrap();
+    assert!(stress.iter().all(|s| s.is_finite() && *s > 0.0));
+    drop(f);
+    // Unchanged inputs: cached.
+    let again = ok(&dispmix(
+        &[
+            "track",
+            "case.toml",
+            "--flow",
+            "flow.h5",
+            "--out",
+            "track.h5",
+        ],
+        d,
+    ));
+    assert!(again.contains("cached"), "{again}");
+    // The chain into fpt.
+    let fpt = ok(&dispmix(
+        &[
+            "fpt",
+            "--track",
+            "track.h5",
+            "--out",
+            "fpt.h5",
+            "--case",
+            "case.toml",
+        ],
+        d,
+    ));
+    assert!(fpt.contains("30 trajectories x 11 samples"), "{fpt}");
+    assert!(d.join("fpt.csv").exists() && d.join("fpt.png").exists());
+    // In-process on the same case: the same histories up to the flow solver's tolerance (its
+    // refactorisation schedule follows measured times, so two solves of a position agree to the
+    // Picard tolerance, 1e-6, not bit for bit; the bitwise comparison on one flow is the unit
+    // test `in_process_and_stored_paths_give_the_same_histories`).
+    ok(&dispmix(&["track", "case.toml", "--out", "direct.h5"], d));
+    let read = |name: &str, set: &str| -> Vec<f64> {
+        hdf5::File::open(d.join(name))
+            .unwrap()
+            .dataset(set)
+            .unwrap()
+            .read_raw()
+            .unwrap()
+    };
+    for set in [
+        "track/stress",
+        "track/position",
+        "track/mixing_index",
+        "track/time",
+    ] {
+        let (a, b) = (read("track.h5", set), read("direct.h5", set));
+        let scale = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let worst = a
+            .iter()
+            .zip(&b)
+            .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+        assert_eq!(a.len(), b.len());
+        assert!(worst <= 1e-5 * scale, "{set}: {worst} of {scale}");
+    }
+}
+
+#[test]
+fn bad_track_input_exits_2_naming_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(d.join("case.toml"), "[track]\nscheme = \"leapfrog\"\n").unwrap();
+    let out = dispmix(&["track", "case.toml", "--flow", "none.h5"], d);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("track.scheme"), "{err}");
+    std::fs::write(d.join("case.toml"), "[track]\ntracers = 10\n").unwrap();
+    let out = dispmix(&["track", "case.toml", "--flow", "none.h5"], d);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("none.h5"));
+}
