@@ -1,12 +1,23 @@
-//! Tracking-stage benchmarks. So far the part that exists: the first-passage-time analysis of the
-//! issue's size (1900 signals x 4000 samples at 100 thresholds; target under 1 s), on synthetic
-//! stress signals (a seeded log-normal Ornstein-Uhlenbeck process sampled at the paper's
-//! dt = 1e-3 s), and the modified Shepard interpolation of 7 columns on 360 000 nodes (the node
-//! count of a ~180k-cell mesh) at 1900 tracer positions.
+//! Tracking-stage benchmarks: the first-passage-time analysis of the issue's size (1900 signals x
+//! 4000 samples at 100 thresholds; target under 1 s), on synthetic stress signals (a seeded
+//! log-normal Ornstein-Uhlenbeck process sampled at the paper's dt = 1e-3 s); the modified
+//! Shepard interpolation of 7 columns on 360 000 scattered nodes at 1900 tracer positions; and
+//! the tracking step itself on the mixer's own tracking nodes (the face and boundary-edge
+//! centres of the resolution-3 mesh, ~180k cells; resolution 1 with --quick): push a new flow
+//! step into the zoned field, advance 1900 tracers one explicit Euler step in the mixer's fluid
+//! domain (target 0.05 s on 2 cores). The step's node values are a smooth synthetic field (the
+//! flow solver's work is outside the timing); the machine load (`/proc/loadavg`) is reported
+//! because the machine may be shared.
 
 use anyhow::Result;
+use flow::geometry::MixerGeometry;
+use flow::mesh::{FaceKind, Mesh};
 use track::fpt::{breakup_frequency, log_spaced, FptParams, WaitingTable};
 use track::shepard::{ShepardField, ShepardGeometry, ShepardParams};
+use track::tracer::{TracerParams, Tracers};
+
+use crate::stages::track::{mesh_interfaces, zoned_field, MixerDomain, TrackDomain};
+use crate::store::flow::TrackingZone;
 
 use super::{median_seconds, Report, Row};
 
@@ -128,9 +139,144 @@ pub(super) fn bench(quick: bool) -> Result<Report> {
         error_in_tolerances: None,
         note: "7 columns, values and gradients; paper: 2.9 s per step on 8 MPI processes".into(),
     });
+    rows.push(tracking_step(quick)?);
     Ok(Report {
         stage: "track".into(),
         machine: super::machine(),
         rows,
     })
+}
+
+/// The tracking nodes of each zone of `mesh` (every face centre of the zone's cells: interior
+/// faces once, boundary edges, sliding-interface faces), in the zone frame.
+fn mesh_zones(mesh: &Mesh) -> Vec<TrackingZone> {
+    let mut zones: Vec<TrackingZone> = mesh
+        .zones
+        .iter()
+        .map(|z| TrackingZone {
+            name: z.name.clone(),
+            centre: z.centre,
+            omega: z.omega,
+            nodes: Vec::new(),
+            kind: Vec::new(),
+            tag: Vec::new(),
+        })
+        .collect();
+    for f in &mesh.faces {
+        let z = mesh.cell_zone[f.owner];
+        let (a, b) = (mesh.nodes[f.nodes[0]], mesh.nodes[f.nodes[1]]);
+        let kind = match f.kind {
+            FaceKind::Interior { .. } => 0,
+            FaceKind::Boundary { .. } => 1,
+            FaceKind::Interface { .. } => 2,
+        };
+        let zone = &mut zones[z];
+        zone.nodes.push([0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])]);
+        zone.kind.push(kind);
+        zone.tag.push(-1);
+    }
+    zones
+}
+
+/// A smooth synthetic flow (velocity, its exact gradient, a viscosity), m/s, 1/s, Pa s.
+fn synthetic(p: [f64; 2], t: f64) -> [f64; 7] {
+    let (a, b, w) = (4.0, 6.0, 1.0 + 0.1 * t);
+    let (sx, cx) = (a * p[0]).sin_cos();
+    let (sy, cy) = (b * p[1]).sin_cos();
+    let u = w * sx * cy;
+    let v = -w * (a / b) * cx * sy;
+    [
+        u,
+        v,
+        w * a * cx * cy,
+        -w * b * sx * sy,
+        w * (a * a / b) * sx * sy,
+        -w * a * cx * cy,
+        5e3,
+    ]
+}
+
+/// Median time of one tracking step (push + advance) of 1900 tracers on the mixer's nodes.
+fn tracking_step(quick: bool) -> Result<Row> {
+    let resolution = if quick { 1.0 } else { 3.0 };
+    let geometry = MixerGeometry {
+        resolution,
+        ..Default::default()
+    };
+    let mesh = geometry.mesh()?;
+    let zones = mesh_zones(&mesh);
+    let nodes: usize = zones.iter().map(|z| z.nodes.len()).sum();
+    let mut field = zoned_field(&zones, &mesh_interfaces(&mesh))?;
+    let domain = TrackDomain::Mixer(MixerDomain::new(&geometry)?);
+    let mut tracers = Tracers::seed(&domain, 1900, 0.0, 2022)?;
+    let params = TracerParams::default();
+    let dt = 1e-3;
+    let values_at = |t: f64| -> Vec<Vec<f64>> {
+        zones
+            .iter()
+            .map(|z| {
+                let m = track::field::RigidMotion::rotating(z.centre, 0.0, z.omega);
+                z.nodes
+                    .iter()
+                    .flat_map(|&xi| synthetic(m.to_absolute(xi, t), t))
+                    .collect()
+            })
+            .collect()
+    };
+    field.push_step(0.0, &values_at(0.0))?;
+    let mut next = values_at(dt);
+    let steps = if quick { 10 } else { 30 };
+    let mut times = Vec::with_capacity(steps);
+    let mut cpu = Vec::with_capacity(steps);
+    let mut put_backs = 0;
+    for k in 1..=steps {
+        let (t0, t1) = ((k - 1) as f64 * dt, k as f64 * dt);
+        let (started, cpu0) = (std::time::Instant::now(), cpu_seconds());
+        field.push_step(t1, &next)?;
+        let (_, info) = tracers.advance(&field, &domain, t0, t1, &params)?;
+        times.push(started.elapsed().as_secs_f64());
+        cpu.push(cpu_seconds() - cpu0);
+        put_backs += info.projected;
+        // The next step's values, outside the timing (the flow solver's part).
+        next = values_at((k + 1) as f64 * dt);
+    }
+    // The first steps compute the nodal fits of regions no tracer has reached yet; skip them.
+    let warm = &mut times[steps / 5..];
+    warm.sort_by(f64::total_cmp);
+    let cpu = &mut cpu[steps / 5..];
+    cpu.sort_by(f64::total_cmp);
+    let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+    let load = load
+        .split_whitespace()
+        .take(3)
+        .collect::<Vec<_>>()
+        .join(" ");
+    Ok(Row {
+        case: format!("tracking step, mixer res {resolution}"),
+        solver: "push + 1900 Euler".into(),
+        seconds: warm[warm.len() / 2],
+        nfev: None,
+        nsteps: Some(steps),
+        error_in_tolerances: None,
+        note: format!(
+            "{} cells, {nodes} nodes in {} zones; CPU {:.1} ms per step (all threads); {put_backs} \
+             put-backs; target 0.05 s on 2 cores; load average {load}",
+            mesh.n_cells(),
+            zones.len(),
+            1e3 * cpu[cpu.len() / 2]
+        ),
+    })
+}
+
+/// CPU time of this process (all threads), s, from Linux's per-task schedstat (0 elsewhere): next
+/// to the wall time it shows how much a shared machine slowed a run.
+fn cpu_seconds() -> f64 {
+    let Ok(tasks) = std::fs::read_dir("/proc/self/task") else {
+        return 0.0;
+    };
+    tasks
+        .filter_map(|t| std::fs::read_to_string(t.ok()?.path().join("schedstat")).ok())
+        .filter_map(|s| s.split_whitespace().next()?.parse::<u64>().ok())
+        .sum::<u64>() as f64
+        * 1e-9
 }
