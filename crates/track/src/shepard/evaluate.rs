@@ -16,10 +16,11 @@
 //! r, so no large terms cancel. At a node exactly (`d_k = 0`) `Q = f_k` and `grad Q = grad Q_k(x_k)
 //! = (a4, a5)`, the limits of the formulas.
 
+use std::cell::RefCell;
+
 use rayon::prelude::*;
 
 use super::field::ShepardField;
-use super::givens::NCOEF;
 use crate::error::TrackError;
 
 /// Values and gradients of every column at one point.
@@ -32,13 +33,25 @@ pub struct Sample {
 }
 
 /// One node's share at the query point.
-struct Share<'a> {
+struct Share {
     node: usize,
     dx: f64,
     dy: f64,
     weight: f64,
     weight_gradient: [f64; 2],
-    coefficients: &'a [[f64; NCOEF]],
+}
+
+/// The working lists of one evaluation, kept per thread so that a query allocates nothing once
+/// a thread has served its first (a tracking step makes thousands of queries per thread).
+#[derive(Default)]
+struct Scratch {
+    near: Vec<(u32, f64)>,
+    shares: Vec<Share>,
+    q: Vec<f64>,
+}
+
+thread_local! {
+    static SCRATCH: RefCell<Scratch> = RefCell::new(Scratch::default());
 }
 
 impl ShepardField {
@@ -129,9 +142,24 @@ impl ShepardField {
         if !(p[0].is_finite() && p[1].is_finite()) {
             return Err(TrackError::NonFiniteQuery { x: p[0], y: p[1] });
         }
+        SCRATCH.with(|cell| match cell.try_borrow_mut() {
+            Ok(mut scratch) => self.evaluate_with(p, values, gradients, &mut scratch),
+            // Re-entered on this thread (a nested rayon task while a lazy fit runs): fresh lists.
+            Err(_) => self.evaluate_with(p, values, gradients, &mut Scratch::default()),
+        })
+    }
+
+    fn evaluate_with(
+        &self,
+        p: [f64; 2],
+        values: &mut [f64],
+        gradients: Option<&mut [[f64; 2]]>,
+        scratch: &mut Scratch,
+    ) -> Result<(), TrackError> {
+        let columns = self.columns();
         let geometry = self.geometry();
-        let mut near = Vec::with_capacity(32);
-        geometry.containing(p, &mut near);
+        let Scratch { near, shares, q } = scratch;
+        geometry.containing(p, near);
         // Nearest contributor, lowest index among equals (`near` is by index).
         let Some(&(nearest, dmin2)) = near.iter().min_by(|a, b| a.1.total_cmp(&b.1)) else {
             return Err(TrackError::OutsideSupport { x: p[0], y: p[1] });
@@ -152,9 +180,9 @@ impl ShepardField {
         }
 
         let dmin = dmin2.sqrt();
-        let mut shares = Vec::with_capacity(near.len());
+        shares.clear();
         let mut reference = 0;
-        for &(k, d2) in &near {
+        for &(k, d2) in near.iter() {
             let k = k as usize;
             if k == nearest {
                 reference = shares.len();
@@ -166,22 +194,24 @@ impl ShepardField {
             // W_k and grad W_k times dmin^2.
             let t = dmin / d - dmin / r;
             let g = -2.0 * t * (dmin / d) / d2;
+            // Computed here (lazily, once per node and step), read below without a check.
+            self.coefficients(k)?;
             shares.push(Share {
                 node: k,
                 dx,
                 dy,
                 weight: t * t,
                 weight_gradient: [g * dx, g * dy],
-                coefficients: self.coefficients(k)?,
             });
         }
         let sw: f64 = shares.iter().map(|s| s.weight).sum();
 
-        let mut q = vec![0.0; shares.len()];
+        q.clear();
+        q.resize(shares.len(), 0.0);
         let mut gradients = gradients;
         for c in 0..columns {
-            for (qj, s) in q.iter_mut().zip(&shares) {
-                let a = &s.coefficients[c];
+            for (qj, s) in q.iter_mut().zip(shares.iter()) {
+                let a = &self.computed_coefficients(s.node)[c];
                 *qj = self.value(s.node, c)
                     + s.dx * (a[0] * s.dx + a[1] * s.dy + a[3])
                     + s.dy * (a[2] * s.dy + a[4]);
@@ -189,15 +219,15 @@ impl ShepardField {
             let qr = q[reference];
             let delta: f64 = shares
                 .iter()
-                .zip(&q)
+                .zip(q.iter())
                 .map(|(s, &qj)| s.weight * (qj - qr))
                 .sum::<f64>()
                 / sw;
             values[c] = qr + delta;
             if let Some(g) = gradients.as_deref_mut() {
                 let (mut gx, mut gy) = (0.0, 0.0);
-                for (s, &qj) in shares.iter().zip(&q) {
-                    let a = &s.coefficients[c];
+                for (s, &qj) in shares.iter().zip(q.iter()) {
+                    let a = &self.computed_coefficients(s.node)[c];
                     let qx = 2.0 * a[0] * s.dx + a[1] * s.dy + a[3];
                     let qy = a[1] * s.dx + 2.0 * a[2] * s.dy + a[4];
                     let diff = (qj - qr) - delta;

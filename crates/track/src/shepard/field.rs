@@ -158,6 +158,18 @@ impl ShepardField {
         self.values[k * self.columns + c]
     }
 
+    /// The coefficients of stored node `k`, which [`ShepardField::coefficients`] has computed.
+    ///
+    /// # Panics
+    ///
+    /// If they have not been computed for the current values.
+    #[inline]
+    pub(crate) fn computed_coefficients(&self, k: usize) -> &[[f64; NCOEF]] {
+        self.coefficients[k]
+            .get()
+            .expect("coefficients computed before use")
+    }
+
     /// The coefficients `a1..a5` of `Q_k`, stored node `k`, for every column (`[c]` for column c), on first use
     /// applying the geometry's operator to the data.
     pub(crate) fn coefficients(&self, k: usize) -> Result<&[[f64; NCOEF]], TrackError> {
