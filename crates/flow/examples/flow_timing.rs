@@ -1,16 +1,120 @@
 //! Time per rotor position of the quasi-steady mixer solve at 20k, 45k, 90k and 180k cells:
 //! `cargo run --release -p dispmix-flow --example flow_timing -- [n] [tolerance] [resolutions...]`.
 //!
-//! For each mesh: one cold solve from rest, then warm solves at positions 1 ms apart (0.18
-//! degrees of rotor turn, the paper's time step), each starting from the previous solution and
-//! factors. The warm figure is what one step of a sweep over rotor positions costs. Then three
-//! transient (BDF2) steps of 1 ms continue from the last position with the same factors.
+//! For each mesh: one cold solve from rest, then `STEPS` (default 5) warm solves at positions
+//! 1 ms apart (0.18 degrees of rotor turn, the paper's time step), each starting from the
+//! previous solution and factors. The warm figure is what one step of a sweep over rotor
+//! positions costs. Then `TRANSIENT` (default 3) BDF2 steps of 1 ms continue from the last
+//! position with the same factors.
+//!
+//! The machine may be shared: besides wall-clock seconds the table gives the process CPU
+//! seconds per step (all threads) and the load average, and the per-phase wall-clock split
+//! (assembly and gradients, symbolic analysis, numeric factorisation, triangular solves).
 
 use std::time::Instant;
 
 use flow::geometry::MixerGeometry;
-use flow::solver::{FlowParams, QuasiSteadySolver, TransientSolver};
-use flow::NoProgress;
+use flow::solver::{FlowParams, QuasiSteadySolver, Solution, TransientSolver};
+use flow::{NoProgress, Progress};
+
+/// Prints each nonlinear iteration's relative change when `VERBOSE` is set.
+struct Print;
+impl Progress for Print {
+    fn iteration(&self, step: usize, it: usize, change: f64) {
+        eprint!(
+            "{}{it}:{change:.1e} ",
+            if it == 1 {
+                format!("\nstep {step}: ")
+            } else {
+                String::new()
+            }
+        );
+    }
+}
+
+/// CPU time of the whole process (all threads), s.
+fn cpu_seconds() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `ts` is a valid, writable timespec; the clock id is a constant libc defines.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut ts) };
+    if rc != 0 {
+        return f64::NAN;
+    }
+    ts.tv_sec as f64 + 1e-9 * ts.tv_nsec as f64
+}
+
+/// The 1-minute load average, or NaN where `/proc/loadavg` is missing.
+fn load() -> f64 {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()
+        .and_then(|s| s.split_whitespace().next().and_then(|v| v.parse().ok()))
+        .unwrap_or(f64::NAN)
+}
+
+/// Per-step means over a run of solves.
+#[derive(Default)]
+struct Totals {
+    steps: usize,
+    wall: f64,
+    cpu: f64,
+    iterations: usize,
+    factorisations: usize,
+    symbolic: usize,
+    solves: usize,
+    assembly: f64,
+    symbolic_s: f64,
+    factor_s: f64,
+    solve_s: f64,
+}
+
+impl Totals {
+    fn add(&mut self, s: &Solution, wall: f64, cpu: f64) {
+        self.steps += 1;
+        self.wall += wall;
+        self.cpu += cpu;
+        self.iterations += s.info.iterations;
+        self.factorisations += s.info.numeric_factorisations;
+        self.symbolic += s.info.symbolic_factorisations;
+        self.solves += s.info.factor_solves;
+        self.assembly += s.info.assemble_seconds;
+        self.symbolic_s += s.info.symbolic_seconds;
+        self.factor_s += s.info.factor_seconds;
+        self.solve_s += s.info.solve_seconds;
+    }
+
+    fn row(&self) -> String {
+        let k = self.steps.max(1) as f64;
+        format!(
+            "{:6.2} {:6.2} {:5.1} {:4.1} {:4.1} {:5.1} | {:5.2} {:5.2} {:5.2} {:5.2}",
+            self.wall / k,
+            self.cpu / k,
+            self.iterations as f64 / k,
+            self.factorisations as f64 / k,
+            self.symbolic as f64 / k,
+            self.solves as f64 / k,
+            self.assembly / k,
+            self.symbolic_s / k,
+            self.factor_s / k,
+            self.solve_s / k,
+        )
+    }
+}
+
+fn timed<T>(f: impl FnOnce() -> T) -> (T, f64, f64) {
+    let (t, c) = (Instant::now(), cpu_seconds());
+    let out = f();
+    (out, t.elapsed().as_secs_f64(), cpu_seconds() - c)
+}
+
+fn env_count(name: &str, default: usize) -> usize {
+    std::env::var(name)
+        .ok()
+        .map(|v| v.parse().expect("a count"))
+        .unwrap_or(default)
+}
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -18,7 +122,7 @@ fn main() {
     let tolerance: f64 = args
         .get(1)
         .map(|s| s.parse().expect("tolerance"))
-        .unwrap_or(1e-8);
+        .unwrap_or(FlowParams::default().tolerance);
     let resolutions: Vec<f64> = if args.len() > 2 {
         args[2..]
             .iter()
@@ -27,11 +131,19 @@ fn main() {
     } else {
         vec![1.0, 1.5, 2.12, 3.0]
     };
+    let steps = env_count("STEPS", 5);
+    let transient_steps = env_count("TRANSIENT", 3);
     println!(
-        "threads {}, n = {n}, tolerance {tolerance:.0e}",
+        "threads {}, n = {n}, tolerance {tolerance:.0e}, {steps} warm and {transient_steps} transient steps",
         rayon::current_num_threads()
     );
-    println!("cells | cold: s, iterations, factorisations | warm (mean of 3): s, iterations, factorisations, assembly s, linear s | transient step (mean of 3): s, iterations, factorisations | mean lambda, max stress");
+    println!("per step: wall s, CPU s, iterations, factorisations, symbolic analyses, solves with the factors | wall s in assembly, symbolic, factorisation, solves");
+    println!("  cells | cold                                                  | warm quasi-steady                                     | transient                                             | load | mean lambda, max stress Pa");
+    let progress: &dyn Progress = if std::env::var_os("VERBOSE").is_some() {
+        &Print
+    } else {
+        &NoProgress
+    };
     for res in resolutions {
         let g = MixerGeometry {
             resolution: res,
@@ -39,59 +151,57 @@ fn main() {
         };
         let mesh = g.mesh().expect("mesh");
         let cells = mesh.n_cells();
-        let params = FlowParams {
+        let mut params = FlowParams {
             power_law_index: n,
             tolerance,
             ..Default::default()
         };
-        let mut solver = QuasiSteadySolver::new(mesh, params).expect("params");
-        let t = Instant::now();
-        let cold = solver.solve_at_time(0.0, &NoProgress).expect("cold solve");
-        let cold_s = t.elapsed().as_secs_f64();
-        let mut warm_s = 0.0;
-        let mut warm_it = 0;
-        let mut warm_f = 0;
-        let mut warm_a = 0.0;
-        let mut warm_l = 0.0;
-        let mut last = cold.clone();
-        for k in 1..=3 {
-            let t = Instant::now();
-            last = solver
-                .solve_at_time(k as f64 * 1e-3, &NoProgress)
-                .expect("warm solve");
-            warm_s += t.elapsed().as_secs_f64();
-            warm_it += last.info.iterations;
-            warm_f += last.info.numeric_factorisations;
-            warm_a += last.info.assemble_seconds;
-            warm_l += last.info.linear_seconds;
+        if let Ok(d) = std::env::var("ANDERSON") {
+            params.anderson_depth = d.parse().expect("depth");
         }
-        // Transient steps of 1 ms from the last quasi-steady flow (at 3 ms), with its factors.
-        let mesh = solver.mesh().clone();
-        let params = solver.params().clone();
-        let mut tr = TransientSolver::new(mesh, params, 1e-3, Some(last.state()))
-            .expect("transient")
-            .starting_at(3e-3)
-            .with_factors_of(solver);
-        let (mut tr_s, mut tr_it, mut tr_f) = (0.0, 0, 0);
-        for _ in 0..3 {
-            let t = Instant::now();
-            let s = tr.step(&NoProgress).expect("transient step");
-            tr_s += t.elapsed().as_secs_f64();
-            tr_it += s.info.iterations;
-            tr_f += s.info.numeric_factorisations;
+        if let Ok(d) = std::env::var("LU") {
+            if d == "1" {
+                params.factorisation = flow::solver::Factorisation::Lu;
+            }
+        }
+        if let Ok(d) = std::env::var("RR") {
+            params.refactor_ratio = d.parse().expect("ratio");
+        }
+        let load_before = load();
+        let mut solver = QuasiSteadySolver::new(mesh, params).expect("params");
+        let mut cold = Totals::default();
+        let (first, w, c) = timed(|| solver.solve_at_time(0.0, progress).expect("cold solve"));
+        cold.add(&first, w, c);
+        let mut warm = Totals::default();
+        let mut last = first;
+        for k in 1..=steps {
+            let (s, w, c) = timed(|| {
+                solver
+                    .solve_at_time(k as f64 * 1e-3, progress)
+                    .expect("warm solve")
+            });
+            warm.add(&s, w, c);
+            last = s;
+        }
+        let mut tr = Totals::default();
+        if transient_steps > 0 {
+            let mesh = solver.mesh().clone();
+            let params = solver.params().clone();
+            let mut transient = TransientSolver::new(mesh, params, 1e-3, Some(last.state()))
+                .expect("transient")
+                .starting_at(steps as f64 * 1e-3)
+                .with_factors_of(solver);
+            for _ in 0..transient_steps {
+                let (s, w, c) = timed(|| transient.step(progress).expect("transient step"));
+                tr.add(&s, w, c);
+            }
         }
         println!(
-            "{cells:7} | {cold_s:7.2} {:3} {:3} | {:7.2} {:5.1} {:4.1} {:6.2} {:6.2} | {:7.2} {:5.1} {:4.1} | {:.3} {:.3e}",
-            cold.info.iterations,
-            cold.info.numeric_factorisations,
-            warm_s / 3.0,
-            warm_it as f64 / 3.0,
-            warm_f as f64 / 3.0,
-            warm_a / 3.0,
-            warm_l / 3.0,
-            tr_s / 3.0,
-            tr_it as f64 / 3.0,
-            tr_f as f64 / 3.0,
+            "{cells:7} | {} | {} | {} | {:4.1} | {:.4} {:.4e}",
+            cold.row(),
+            warm.row(),
+            tr.row(),
+            0.5 * (load_before + load()),
             last.mean_mixing_index(),
             last.max_stress().0
         );

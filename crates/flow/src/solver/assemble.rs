@@ -125,8 +125,7 @@ impl Lagged {
         self.mu_boundary.resize(links.boundary.len(), 0.0);
         self.a_diag.clear();
         self.a_diag.resize(n, 0.0);
-        // Face viscosities in parallel (each link writes its own entry), the diagonal sums
-        // serially so the result does not depend on the thread count.
+        // Face viscosities in parallel (each link writes its own entry).
         let grad_u = &self.grad_u;
         self.mu_link
             .par_iter_mut()
@@ -142,25 +141,48 @@ impl Lagged {
                 );
                 *mu = params.viscosity(shear_rate(&g));
             });
-        for (l, &mu) in links.links.iter().zip(&self.mu_link) {
-            self.a_diag[l.p] += mu * l.alpha;
-            self.a_diag[l.n] += mu * l.alpha;
-        }
-        for (k, b) in links.boundary.iter().enumerate() {
-            let gp = &self.grad_u[b.p];
-            match b.value {
-                BoundaryValue::Wall { velocity } => {
-                    let g = link_gradient(gp, gp, 1.0, state.u[b.p], velocity, b.d);
-                    let mu = params.viscosity(shear_rate(&g));
-                    self.mu_boundary[k] = mu;
-                    self.a_diag[b.p] += mu * b.alpha;
-                }
-                BoundaryValue::Pressure { .. } => {
-                    self.mu_boundary[k] = params.viscosity(shear_rate(gp));
+        // Boundary viscosities per boundary link, then each cell sums its own diagonal in a
+        // fixed order.
+        let grad_u = &self.grad_u;
+        self.mu_boundary
+            .par_iter_mut()
+            .zip(links.boundary.par_iter())
+            .for_each(|(mu, b)| {
+                let gp = &grad_u[b.p];
+                *mu = match b.value {
+                    BoundaryValue::Wall { velocity } => params.viscosity(shear_rate(
+                        &link_gradient(gp, gp, 1.0, state.u[b.p], velocity, b.d),
+                    )),
+                    BoundaryValue::Pressure { .. } => params.viscosity(shear_rate(gp)),
+                };
+            });
+        let (mu_link, mu_boundary) = (&self.mu_link, &self.mu_boundary);
+        self.a_diag.par_iter_mut().enumerate().for_each(|(c, a)| {
+            let mut sum = 0.0;
+            for &l in links.links_of(c) {
+                sum += mu_link[l] * links.links[l].alpha;
+            }
+            for &k in links.boundary_of(c) {
+                let b = &links.boundary[k];
+                if let BoundaryValue::Wall { .. } = b.value {
+                    sum += mu_boundary[k] * b.alpha;
                 }
             }
-        }
+            *a = sum;
+        });
     }
+}
+
+/// What one interior link contributes, before it is scattered to its two cells.
+struct LinkTerms {
+    /// `mu_f alpha_f`, Pa s.
+    a: f64,
+    /// Deferred momentum force on the owner (the neighbour gets its negative), N/m.
+    e: Point,
+    /// `D_f alpha_f`, m^2 / (Pa s).
+    d_alpha: f64,
+    /// Deferred part of the face flux, m^2/s.
+    x: f64,
 }
 
 /// The assembled system and what is needed to recover the face fluxes after the solve.
@@ -240,131 +262,167 @@ pub fn assemble(
         [1.0 / h_ref, 1.0 / h_ref, mu_ref / (h_ref * h_ref)],
     ];
     let rsc = [1.0 / mu_ref, 1.0 / mu_ref, 1.0 / h_ref];
-    let vals = &mut sys.values;
-    let rhs = &mut sys.rhs;
-    // Adds `v` at (equation i of cell r, unknown j of cell c), the block being the `k`-th of c.
-    let mut put = |c: usize, k: usize, i: usize, j: usize, v: f64| {
-        vals[pattern.at(c, k, i, j)] += v * sc[i][j];
-    };
     let gu = &lagged.grad_u;
     let gp = &lagged.grad_p;
     let inv_a = |c: usize| links.volume[c] / lagged.a_diag[c];
-    for (l, link) in links.links.iter().enumerate() {
-        let (p, nn) = (link.p, link.n);
-        let [k_np, k_pn] = pattern.link(l);
-        let (dp, dn) = (pattern.diag(p), pattern.diag(nn));
-        let mu = lagged.mu_link[l];
-        let a = mu * link.alpha;
-        let w = link.w;
-        let s = link.s;
-        // Momentum, both components.
-        for i in 0..2 {
-            put(p, dp, i, i, a);
-            put(nn, k_pn, i, i, -a);
-            put(nn, dn, i, i, a);
-            put(p, k_np, i, i, -a);
-            put(p, dp, i, 2, w * s[i]);
-            put(nn, k_pn, i, 2, (1.0 - w) * s[i]);
-            put(p, k_np, i, 2, -w * s[i]);
-            put(nn, dn, i, 2, -(1.0 - w) * s[i]);
-        }
-        let gavg = [
-            [
-                w * gu[p][0][0] + (1.0 - w) * gu[nn][0][0],
-                w * gu[p][0][1] + (1.0 - w) * gu[nn][0][1],
-            ],
-            [
-                w * gu[p][1][0] + (1.0 - w) * gu[nn][1][0],
-                w * gu[p][1][1] + (1.0 - w) * gu[nn][1][1],
-            ],
-        ];
-        let gpavg = [
-            w * gp[p][0] + (1.0 - w) * gp[nn][0],
-            w * gp[p][1] + (1.0 - w) * gp[nn][1],
-        ];
-        // The face gradient with its component along d from the centroid difference is lagged
-        // like the rest: it only enters deferred terms here.
-        let gk = mul(&gavg, limit(link.k, s, params.non_orthogonal_limit));
-        let gts = mul_t(&gavg, s);
-        let dp_skew = dot(gpavg, link.skew);
-        for i in 0..2 {
-            let e = mu * (gk[i] + gts[i]) - s[i] * dp_skew;
-            rhs[3 * p + i] += e * rsc[i];
-            rhs[3 * nn + i] -= e * rsc[i];
-        }
-        // Continuity.
-        let d_alpha = params.stabilisation * (w * inv_a(p) + (1.0 - w) * inv_a(nn)) * link.alpha;
-        sys.d_alpha[l] = d_alpha;
-        for j in 0..2 {
-            put(p, dp, 2, j, w * s[j]);
-            put(nn, k_pn, 2, j, (1.0 - w) * s[j]);
-            put(p, k_np, 2, j, -w * s[j]);
-            put(nn, dn, 2, j, -(1.0 - w) * s[j]);
-        }
-        put(p, dp, 2, 2, d_alpha);
-        put(nn, k_pn, 2, 2, -d_alpha);
-        put(nn, dn, 2, 2, d_alpha);
-        put(p, k_np, 2, 2, -d_alpha);
-        let x = dot(s, mul(&gavg, link.skew)) + d_alpha * dot(gpavg, link.d);
-        sys.explicit_flux[l] = x;
-        rhs[3 * p + 2] -= x * rsc[2];
-        rhs[3 * nn + 2] += x * rsc[2];
-    }
-    for (k, b) in links.boundary.iter().enumerate() {
-        let p = b.p;
-        let dp = pattern.diag(p);
-        let mu = lagged.mu_boundary[k];
-        let s = b.s;
-        match b.value {
-            BoundaryValue::Wall { velocity } => {
-                let a = mu * b.alpha;
-                let g = &gu[p];
-                let gk = mul(g, limit(b.k, s, params.non_orthogonal_limit));
-                let gts = mul_t(g, s);
-                let dp_skew = dot(gp[p], b.d);
-                for i in 0..2 {
-                    put(p, dp, i, i, a);
-                    put(p, dp, i, 2, s[i]);
-                    let e = a * velocity[i] + mu * (gk[i] + gts[i]) - s[i] * dp_skew;
-                    rhs[3 * p + i] += e * rsc[i];
-                }
-                let flux = dot(s, velocity);
-                sys.explicit_boundary_flux[k] = flux;
-                sys.d_alpha_boundary[k] = 0.0;
-                rhs[3 * p + 2] -= flux * rsc[2];
+    // Per-link terms in parallel (each link writes its own entry)...
+    let psi = params.non_orthogonal_limit;
+    let terms: Vec<LinkTerms> = links
+        .links
+        .par_iter()
+        .zip(lagged.mu_link.par_iter())
+        .map(|(link, &mu)| {
+            let (p, nn) = (link.p, link.n);
+            let w = link.w;
+            let s = link.s;
+            let gavg = [
+                [
+                    w * gu[p][0][0] + (1.0 - w) * gu[nn][0][0],
+                    w * gu[p][0][1] + (1.0 - w) * gu[nn][0][1],
+                ],
+                [
+                    w * gu[p][1][0] + (1.0 - w) * gu[nn][1][0],
+                    w * gu[p][1][1] + (1.0 - w) * gu[nn][1][1],
+                ],
+            ];
+            let gpavg = [
+                w * gp[p][0] + (1.0 - w) * gp[nn][0],
+                w * gp[p][1] + (1.0 - w) * gp[nn][1],
+            ];
+            // The face gradient with its component along d from the centroid difference is
+            // lagged like the rest: it only enters deferred terms here.
+            let gk = mul(&gavg, limit(link.k, s, psi));
+            let gts = mul_t(&gavg, s);
+            let dp_skew = dot(gpavg, link.skew);
+            let e = [
+                mu * (gk[0] + gts[0]) - s[0] * dp_skew,
+                mu * (gk[1] + gts[1]) - s[1] * dp_skew,
+            ];
+            let d_alpha =
+                params.stabilisation * (w * inv_a(p) + (1.0 - w) * inv_a(nn)) * link.alpha;
+            let x = dot(s, mul(&gavg, link.skew)) + d_alpha * dot(gpavg, link.d);
+            LinkTerms {
+                a: mu * link.alpha,
+                e,
+                d_alpha,
+                x,
             }
-            BoundaryValue::Pressure { pressure } => {
-                let g = &gu[p];
-                let gts = mul_t(g, s);
-                for i in 0..2 {
-                    let e = -pressure * s[i] + mu * gts[i];
-                    rhs[3 * p + i] += e * rsc[i];
-                }
-                let d_alpha = params.stabilisation * inv_a(p) * b.alpha;
-                sys.d_alpha_boundary[k] = d_alpha;
-                for j in 0..2 {
-                    put(p, dp, 2, j, s[j]);
-                }
-                put(p, dp, 2, 2, d_alpha);
-                let x = dot(s, mul(g, b.d)) + d_alpha * (dot(gp[p], b.d) - pressure);
-                sys.explicit_boundary_flux[k] = x;
-                rhs[3 * p + 2] -= x * rsc[2];
-            }
-        }
-    }
+        })
+        .collect();
+    sys.d_alpha
+        .par_iter_mut()
+        .zip(sys.explicit_flux.par_iter_mut())
+        .zip(terms.par_iter())
+        .for_each(|((d, x), t)| {
+            *d = t.d_alpha;
+            *x = t.x;
+        });
+    // ... then each cell gathers its own columns and right-hand-side rows, so the cells fill
+    // disjoint slices in parallel and every sum runs in a fixed order.
+    let mut columns: Vec<&mut [f64]> = Vec::with_capacity(n);
+    let mut rest = sys.values.as_mut_slice();
     for c in 0..n {
-        for i in 0..2 {
-            rhs[3 * c + i] += links.volume[c] * force[i] * rsc[i];
-        }
+        let len = pattern.col_ptr[3 * c + 3] - pattern.col_ptr[3 * c];
+        let (head, tail) = rest.split_at_mut(len);
+        columns.push(head);
+        rest = tail;
     }
-    if let Some((coefficient, source)) = inertia {
-        for c in 0..n {
-            for i in 0..2 {
-                put(c, pattern.diag(c), i, i, coefficient * links.volume[c]);
-                rhs[3 * c + i] += source[c][i] * rsc[i];
+    let boundary_flux: Vec<(usize, f64, f64)> = columns
+        .into_par_iter()
+        .zip(sys.rhs.par_chunks_mut(3))
+        .enumerate()
+        .flat_map_iter(|(c, (col, rhs))| {
+            let base = pattern.col_ptr[3 * c];
+            // Adds `v` at (equation i of the k-th block cell of c, unknown j of c).
+            let mut put = |k: usize, i: usize, j: usize, v: f64| {
+                col[pattern.at(c, k, i, j) - base] += v * sc[i][j];
+            };
+            let dc = pattern.diag(c);
+            for &l in links.links_of(c) {
+                let link = &links.links[l];
+                let t = &terms[l];
+                let [k_np, k_pn] = pattern.link(l);
+                let s = link.s;
+                // Owner side: column of p, rows of p and n; neighbour side mirrored with the
+                // other interpolation weight and the opposite sign.
+                let (k_other, w, sign) = if link.p == c {
+                    (k_np, link.w, 1.0)
+                } else {
+                    (k_pn, 1.0 - link.w, -1.0)
+                };
+                for i in 0..2 {
+                    put(dc, i, i, t.a);
+                    put(k_other, i, i, -t.a);
+                    put(dc, i, 2, sign * w * s[i]);
+                    put(k_other, i, 2, -sign * w * s[i]);
+                    rhs[i] += sign * t.e[i] * rsc[i];
+                }
+                for j in 0..2 {
+                    put(dc, 2, j, sign * w * s[j]);
+                    put(k_other, 2, j, -sign * w * s[j]);
+                }
+                put(dc, 2, 2, t.d_alpha);
+                put(k_other, 2, 2, -t.d_alpha);
+                rhs[2] -= sign * t.x * rsc[2];
             }
-        }
+            let mut out = Vec::new();
+            for &kb in links.boundary_of(c) {
+                let b = &links.boundary[kb];
+                let mu = lagged.mu_boundary[kb];
+                let s = b.s;
+                match b.value {
+                    BoundaryValue::Wall { velocity } => {
+                        let a = mu * b.alpha;
+                        let g = &gu[c];
+                        let gk = mul(g, limit(b.k, s, psi));
+                        let gts = mul_t(g, s);
+                        let dp_skew = dot(gp[c], b.d);
+                        for i in 0..2 {
+                            put(dc, i, i, a);
+                            put(dc, i, 2, s[i]);
+                            let e = a * velocity[i] + mu * (gk[i] + gts[i]) - s[i] * dp_skew;
+                            rhs[i] += e * rsc[i];
+                        }
+                        let flux = dot(s, velocity);
+                        out.push((kb, 0.0, flux));
+                        rhs[2] -= flux * rsc[2];
+                    }
+                    BoundaryValue::Pressure { pressure } => {
+                        let g = &gu[c];
+                        let gts = mul_t(g, s);
+                        for i in 0..2 {
+                            let e = -pressure * s[i] + mu * gts[i];
+                            rhs[i] += e * rsc[i];
+                        }
+                        let d_alpha = params.stabilisation * inv_a(c) * b.alpha;
+                        for j in 0..2 {
+                            put(dc, 2, j, s[j]);
+                        }
+                        put(dc, 2, 2, d_alpha);
+                        let x = dot(s, mul(g, b.d)) + d_alpha * (dot(gp[c], b.d) - pressure);
+                        out.push((kb, d_alpha, x));
+                        rhs[2] -= x * rsc[2];
+                    }
+                }
+            }
+            for i in 0..2 {
+                rhs[i] += links.volume[c] * force[i] * rsc[i];
+            }
+            if let Some((coefficient, source)) = inertia {
+                for i in 0..2 {
+                    put(dc, i, i, coefficient * links.volume[c]);
+                    rhs[i] += source[c][i] * rsc[i];
+                }
+            }
+            out
+        })
+        .collect();
+    for (kb, d_alpha, x) in boundary_flux {
+        sys.d_alpha_boundary[kb] = d_alpha;
+        sys.explicit_boundary_flux[kb] = x;
     }
+    let vals = &mut sys.values;
+    let rhs = &mut sys.rhs;
     if let Some(r) = pin {
         // Replace the reference cell's continuity by p~ = 0: its mass balance follows from all
         // the others, since the sum of every continuity row vanishes in a closed domain.

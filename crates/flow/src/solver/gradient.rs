@@ -89,55 +89,55 @@ impl LsGradient {
 
     /// Velocity gradients `out[c][i][j] = du_i/dx_j`, walls at their velocity.
     pub fn velocity(&self, links: &Links, u: &[Point], out: &mut [[[f64; 2]; 2]]) {
-        let mut acc = vec![[[0.0; 2]; 2]; links.n_cells()];
-        for (l, &w) in links.links.iter().zip(&self.weight) {
-            for i in 0..2 {
-                let du = w * (u[l.n][i] - u[l.p][i]);
-                // Both cells see the difference along d: (phi_n - phi_p) d from either side.
-                acc[l.p][i][0] += du * l.d[0];
-                acc[l.p][i][1] += du * l.d[1];
-                acc[l.n][i][0] += du * l.d[0];
-                acc[l.n][i][1] += du * l.d[1];
-            }
-        }
-        for (b, &w) in links.boundary.iter().zip(&self.boundary_weight) {
-            if let BoundaryValue::Wall { velocity } = b.value {
+        // Each cell gathers over its own links (in parallel, in a fixed order); both cells of a
+        // link see the difference along d: (phi_n - phi_p) d from either side.
+        out.par_iter_mut().enumerate().for_each(|(c, o)| {
+            let mut acc = [[0.0; 2]; 2];
+            for &l in links.links_of(c) {
+                let link = &links.links[l];
+                let w = self.weight[l];
                 for i in 0..2 {
-                    let du = w * (velocity[i] - u[b.p][i]);
-                    acc[b.p][i][0] += du * b.d[0];
-                    acc[b.p][i][1] += du * b.d[1];
+                    let du = w * (u[link.n][i] - u[link.p][i]);
+                    acc[i][0] += du * link.d[0];
+                    acc[i][1] += du * link.d[1];
                 }
             }
-        }
-        out.par_iter_mut()
-            .zip(acc.par_iter())
-            .zip(self.minv_velocity.par_iter())
-            .for_each(|((o, a), m)| {
-                o[0] = apply(m, a[0]);
-                o[1] = apply(m, a[1]);
-            });
+            for &k in links.boundary_of(c) {
+                let b = &links.boundary[k];
+                if let BoundaryValue::Wall { velocity } = b.value {
+                    let w = self.boundary_weight[k];
+                    for i in 0..2 {
+                        let du = w * (velocity[i] - u[c][i]);
+                        acc[i][0] += du * b.d[0];
+                        acc[i][1] += du * b.d[1];
+                    }
+                }
+            }
+            let m = &self.minv_velocity[c];
+            o[0] = apply(m, acc[0]);
+            o[1] = apply(m, acc[1]);
+        });
     }
 
     /// Pressure gradients, open boundaries at their pressure.
     pub fn pressure(&self, links: &Links, p: &[f64], out: &mut [Point]) {
-        let mut acc = vec![[0.0; 2]; links.n_cells()];
-        for (l, &w) in links.links.iter().zip(&self.weight) {
-            let dp = w * (p[l.n] - p[l.p]);
-            acc[l.p][0] += dp * l.d[0];
-            acc[l.p][1] += dp * l.d[1];
-            acc[l.n][0] += dp * l.d[0];
-            acc[l.n][1] += dp * l.d[1];
-        }
-        for (b, &w) in links.boundary.iter().zip(&self.boundary_weight) {
-            if let BoundaryValue::Pressure { pressure } = b.value {
-                let dp = w * (pressure - p[b.p]);
-                acc[b.p][0] += dp * b.d[0];
-                acc[b.p][1] += dp * b.d[1];
+        out.par_iter_mut().enumerate().for_each(|(c, o)| {
+            let mut acc = [0.0; 2];
+            for &l in links.links_of(c) {
+                let link = &links.links[l];
+                let dp = self.weight[l] * (p[link.n] - p[link.p]);
+                acc[0] += dp * link.d[0];
+                acc[1] += dp * link.d[1];
             }
-        }
-        out.par_iter_mut()
-            .zip(acc.par_iter())
-            .zip(self.minv_pressure.par_iter())
-            .for_each(|((o, a), m)| *o = apply(m, *a));
+            for &k in links.boundary_of(c) {
+                let b = &links.boundary[k];
+                if let BoundaryValue::Pressure { pressure } = b.value {
+                    let dp = self.boundary_weight[k] * (pressure - p[c]);
+                    acc[0] += dp * b.d[0];
+                    acc[1] += dp * b.d[1];
+                }
+            }
+            *o = apply(&self.minv_pressure[c], acc);
+        });
     }
 }

@@ -1,4 +1,22 @@
-//! Sparse LU of the coupled system, kept as long as it serves.
+//! Sparse factors of the coupled system, kept as long as they serve.
+//!
+//! Two factorisations precondition the coupled system `K x = b`:
+//!
+//! - [`Factorisation::SymmetricLdlt`] (default): `LDL^T` of the symmetric part of `E K`, `E`
+//!   flipping the sign of the continuity rows. With the momentum and continuity rows of
+//!   [`assemble`](super::assemble), `E K = [[A, G], [G^T, -C]] + N`: the viscous block `A` is
+//!   symmetric positive definite, the Rhie-Chow block `C` positive semi-definite, and the
+//!   remainder `N` (interpolation weights `w != 1/2`, wall pressure terms) is small. The
+//!   symmetric part is
+//!   quasi-definite, so `LDL^T` exists for any symmetric ordering without pivoting (Vanderbei
+//!   1995, SIAM J. Optim. 5, 100; pivots of the wrong sign or below 1e-14 of the largest
+//!   diagonal are regularised) and faer's AMD ordering keeps its fill several times below
+//!   that of a partial-pivoting LU (whose structure must allow for every pivot sequence). It is
+//!   not an exact inverse of `K`: the Picard iteration does not need one, and a converged
+//!   iterate is made to conserve mass to round-off by a pressure projection
+//!   ([`projection`](super::projection)) rather than by solving `K` exactly. Identity rows (the
+//!   pressure pin of a closed domain) become identity rows and columns.
+//! - [`Factorisation::Lu`]: faer's sparse LU of `K` itself (COLAMD ordering, partial pivoting).
 //!
 //! The symbolic analysis (fill-reducing ordering, elimination structure) is reused for every
 //! matrix with the same pattern: across Picard iterations always, across rotor positions
@@ -8,12 +26,20 @@
 //! down (see [`stokes`](super::stokes)). A matrix from another rotor position (other interface
 //! couplings) still preconditions well, so the factors also carry over between positions.
 
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
 use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, LdltRef, SymbolicCholesky, SymmetricOrdering,
+};
 use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
-use faer::MatMut;
+use faer::{Conj, MatMut, Side};
+use rayon::prelude::*;
 
+use super::params::Factorisation;
 use super::pattern::BlockPattern;
+use super::projection::MassProjection;
 use crate::error::FlowError;
 
 /// Row and unknown scaling of an assembled system: viscosity and length scales, Pa s and m.
@@ -25,11 +51,98 @@ pub struct Scaling {
     pub h: f64,
 }
 
-/// The LU factors of the last factorised matrix and the symbolic analysis of its pattern.
+/// The lower triangle of the symmetric part of `E K` in compressed columns, with the position
+/// of each of its entries and of the transposed entry in the pattern of `K`.
+struct LowerPattern {
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+    /// `(position of (i, j) in K, position of (j, i) in K)` per entry.
+    source: Vec<(usize, usize)>,
+}
+
+impl LowerPattern {
+    fn new(pattern: &BlockPattern) -> Self {
+        let n = pattern.col_ptr.len() - 1;
+        let find = |col: usize, row: usize| -> usize {
+            let s = pattern.col_ptr[col];
+            s + pattern.row_idx[s..pattern.col_ptr[col + 1]]
+                .binary_search(&row)
+                .expect("the block pattern is structurally symmetric")
+        };
+        let mut col_ptr = Vec::with_capacity(n + 1);
+        col_ptr.push(0);
+        let mut row_idx = Vec::with_capacity(pattern.nnz() / 2 + n);
+        let mut source = Vec::with_capacity(pattern.nnz() / 2 + n);
+        for j in 0..n {
+            for k in pattern.col_ptr[j]..pattern.col_ptr[j + 1] {
+                let i = pattern.row_idx[k];
+                if i >= j {
+                    row_idx.push(i);
+                    source.push((k, find(i, j)));
+                }
+            }
+            col_ptr.push(row_idx.len());
+        }
+        Self {
+            col_ptr,
+            row_idx,
+            source,
+        }
+    }
+}
+
+/// `LDL^T` factors of the symmetric part of the sign-flipped matrix.
+struct SymmetricFactors {
+    values: Vec<f64>,
+}
+
+/// The factors of one matrix.
+enum Factors {
+    Lu(Box<Lu<usize, f64>>),
+    Ldlt(SymmetricFactors),
+}
+
+/// Symbolic analyses of a pattern.
+enum Symbolic {
+    Lu(SymbolicLu<usize>),
+    Ldlt(Box<(LowerPattern, SymbolicCholesky<usize>)>),
+}
+
+/// Sign of row `i` in `E`: continuity rows (every third) flip.
+#[inline]
+fn row_sign(i: usize) -> f64 {
+    if i % 3 == 2 {
+        -1.0
+    } else {
+        1.0
+    }
+}
+
+/// Rows of `pattern`/`values` with no off-diagonal entry (Dirichlet rows such as a pin).
+fn identity_rows(pattern: &BlockPattern, values: &[f64]) -> Vec<bool> {
+    let n = pattern.col_ptr.len() - 1;
+    let mut off = vec![false; n];
+    for j in 0..n {
+        let range = pattern.col_ptr[j]..pattern.col_ptr[j + 1];
+        for (&i, &v) in pattern.row_idx[range.clone()].iter().zip(&values[range]) {
+            if i != j && v != 0.0 {
+                off[i] = true;
+            }
+        }
+    }
+    off.into_iter().map(|o| !o).collect()
+}
+
+/// The factors of the last factorised matrix and the symbolic analysis of its pattern.
 #[derive(Default)]
 pub struct DirectSolver {
-    symbolic: Option<(BlockPattern, SymbolicLu<usize>)>,
-    lu: Option<(Lu<usize, f64>, Scaling, usize)>,
+    /// Which factorisation `factorize` computes.
+    pub kind: Factorisation,
+    symbolic: Option<(BlockPattern, Symbolic)>,
+    lu: Option<(Factors, Scaling, usize)>,
+    scratch: Option<MemBuffer>,
+    /// The pressure projection that makes converged iterates conserve mass exactly.
+    pub projection: MassProjection,
     /// Symbolic analyses done so far.
     pub symbolic_count: usize,
     /// Numeric factorisations done so far.
@@ -38,6 +151,12 @@ pub struct DirectSolver {
     pub solve_count: usize,
     /// Wall-clock time of the last numeric factorisation, s.
     pub factor_seconds: f64,
+    /// Wall-clock time of all numeric factorisations so far, s.
+    pub factor_total_seconds: f64,
+    /// Wall-clock time of all symbolic analyses so far, s.
+    pub symbolic_total_seconds: f64,
+    /// Wall-clock time of all triangular solves so far, s.
+    pub solve_total_seconds: f64,
     /// Contraction of the relative change per iteration seen just after the last
     /// factorisation (the rate fresh factors buy), or `None` before any was measured.
     pub fresh_rate: Option<f64>,
@@ -54,6 +173,19 @@ impl std::fmt::Debug for DirectSolver {
 }
 
 impl DirectSolver {
+    /// A solver computing factorisations of the given kind.
+    pub fn new(kind: Factorisation) -> Self {
+        Self {
+            kind,
+            ..Default::default()
+        }
+    }
+
+    /// Whether the factors invert the factorised matrix exactly (up to round-off).
+    pub fn is_exact(&self) -> bool {
+        matches!(self.lu, Some((Factors::Lu(_), _, _)))
+    }
+
     /// The scaling of the current factors, if there are factors for `n` unknowns.
     pub fn factor_scaling(&self, n: usize) -> Option<Scaling> {
         match &self.lu {
@@ -77,44 +209,167 @@ impl DirectSolver {
     ) -> Result<(), FlowError> {
         let n = pattern.col_ptr.len() - 1;
         let err = |message: String| FlowError::LinearSolver { iteration, message };
-        let reuse = matches!(&self.symbolic, Some((p, _)) if p.same_structure(pattern));
-        if !reuse {
-            let sym = SymbolicSparseColMatRef::new_checked(
-                n,
-                n,
-                &pattern.col_ptr,
-                None,
-                &pattern.row_idx,
-            );
-            let lu =
-                SymbolicLu::try_new(sym).map_err(|e| err(format!("symbolic analysis: {e:?}")))?;
-            self.symbolic = Some((pattern.clone(), lu));
-            self.symbolic_count += 1;
-        }
-        let (pat, symbolic) = self.symbolic.as_ref().expect("set above");
-        let sym = SymbolicSparseColMatRef::new_checked(n, n, &pat.col_ptr, None, &pat.row_idx);
-        let a = SparseColMatRef::new(sym, values);
+        let reuse = matches!(&self.symbolic, Some((p, sym)) if p.same_structure(pattern)
+            && matches!((sym, self.kind), (Symbolic::Lu(_), Factorisation::Lu)
+                | (Symbolic::Ldlt(..), Factorisation::SymmetricLdlt)));
         // Free the old factors first: at paper resolution they take gigabytes.
         self.lu = None;
+        if !reuse {
+            self.symbolic = None;
+            let t = std::time::Instant::now();
+            let sym = match self.kind {
+                Factorisation::Lu => {
+                    let sym = SymbolicSparseColMatRef::new_checked(
+                        n,
+                        n,
+                        &pattern.col_ptr,
+                        None,
+                        &pattern.row_idx,
+                    );
+                    Symbolic::Lu(
+                        SymbolicLu::try_new(sym)
+                            .map_err(|e| err(format!("symbolic analysis: {e:?}")))?,
+                    )
+                }
+                Factorisation::SymmetricLdlt => {
+                    let lower = LowerPattern::new(pattern);
+                    let sym = SymbolicSparseColMatRef::new_checked(
+                        n,
+                        n,
+                        &lower.col_ptr,
+                        None,
+                        &lower.row_idx,
+                    );
+                    let chol = factorize_symbolic_cholesky(
+                        sym,
+                        Side::Lower,
+                        SymmetricOrdering::Amd,
+                        Default::default(),
+                    )
+                    .map_err(|e| err(format!("symbolic analysis: {e:?}")))?;
+                    Symbolic::Ldlt(Box::new((lower, chol)))
+                }
+            };
+            self.symbolic = Some((pattern.clone(), sym));
+            self.scratch = None;
+            self.symbolic_count += 1;
+            self.symbolic_total_seconds += t.elapsed().as_secs_f64();
+        }
+        let (pat, symbolic) = self.symbolic.as_ref().expect("set above");
         let t = std::time::Instant::now();
-        let lu = Lu::try_new_with_symbolic(symbolic.clone(), a)
-            .map_err(|e| err(format!("numeric factorisation: {e:?}")))?;
+        let par = faer::get_global_parallelism();
+        let factors = match symbolic {
+            Symbolic::Lu(symbolic) => {
+                let sym =
+                    SymbolicSparseColMatRef::new_checked(n, n, &pat.col_ptr, None, &pat.row_idx);
+                let a = SparseColMatRef::new(sym, values);
+                Factors::Lu(Box::new(
+                    Lu::try_new_with_symbolic(symbolic.clone(), a)
+                        .map_err(|e| err(format!("numeric factorisation: {e:?}")))?,
+                ))
+            }
+            Symbolic::Ldlt(analysis) => {
+                let (lower, chol) = &**analysis;
+                // An identity row keeps its diagonal and loses its column, so the pinned
+                // unknown is fixed and the rest of the matrix stays symmetric.
+                let identity = identity_rows(pat, values);
+                let sym_values: Vec<f64> = lower
+                    .source
+                    .par_iter()
+                    .zip(lower.row_idx.par_iter())
+                    .map(|(&(k, kt), &i)| {
+                        let j = pat.row_idx[kt];
+                        if identity[i] || identity[j] {
+                            if i == j {
+                                row_sign(i) * values[k]
+                            } else {
+                                0.0
+                            }
+                        } else {
+                            0.5 * (row_sign(i) * values[k] + row_sign(j) * values[kt])
+                        }
+                    })
+                    .collect();
+                let diag_max = (0..n)
+                    .map(|j| sym_values[lower.col_ptr[j]].abs())
+                    .fold(0.0, f64::max);
+                let signs: Vec<i8> = (0..n)
+                    .map(|i| if row_sign(i) > 0.0 { 1 } else { -1 })
+                    .collect();
+                let mut l_values = vec![0.0; chol.len_val()];
+                let mut mem = MemBuffer::try_new(
+                    chol.factorize_numeric_ldlt_scratch::<f64>(par, Default::default()),
+                )
+                .map_err(|e| err(format!("out of memory: {e:?}")))?;
+                let sym = SymbolicSparseColMatRef::new_checked(
+                    n,
+                    n,
+                    &lower.col_ptr,
+                    None,
+                    &lower.row_idx,
+                );
+                let a = SparseColMatRef::new(sym, &sym_values);
+                let regularization = LdltRegularization {
+                    dynamic_regularization_signs: Some(&signs),
+                    dynamic_regularization_delta: 1e-10 * diag_max,
+                    dynamic_regularization_epsilon: 1e-14 * diag_max,
+                };
+                chol.factorize_numeric_ldlt(
+                    &mut l_values,
+                    a,
+                    Side::Lower,
+                    regularization,
+                    par,
+                    MemStack::new(&mut mem),
+                    Default::default(),
+                )
+                .map_err(|e| err(format!("numeric factorisation: {e:?}")))?;
+                Factors::Ldlt(SymmetricFactors { values: l_values })
+            }
+        };
         self.factor_seconds = t.elapsed().as_secs_f64();
+        self.factor_total_seconds += self.factor_seconds;
         self.numeric_count += 1;
-        self.lu = Some((lu, scaling, n));
+        self.lu = Some((factors, scaling, n));
         Ok(())
     }
 
-    /// Overwrites `rhs` with `M^-1 rhs`, `M` the factorised matrix.
+    /// Overwrites `rhs` with `M^-1 rhs`, `M` the factorised matrix (LU) or its preconditioner
+    /// (symmetric `LDL^T`).
     ///
     /// # Panics
     /// Without factors of the right size.
     pub fn solve_in_place(&mut self, rhs: &mut [f64]) {
-        let (lu, _, n) = self.lu.as_ref().expect("factorised");
-        assert_eq!(rhs.len(), *n);
-        let x = MatMut::from_column_major_slice_mut(rhs, *n, 1);
-        lu.solve_in_place(x);
+        let t = std::time::Instant::now();
+        let (factors, _, n) = self.lu.as_ref().expect("factorised");
+        let n = *n;
+        assert_eq!(rhs.len(), n);
+        match factors {
+            Factors::Lu(lu) => {
+                let x = MatMut::from_column_major_slice_mut(rhs, n, 1);
+                lu.solve_in_place(x);
+            }
+            Factors::Ldlt(f) => {
+                let Some((_, Symbolic::Ldlt(analysis))) = &self.symbolic else {
+                    unreachable!("LDLT factors come with their symbolic analysis");
+                };
+                let chol = &analysis.1;
+                let par = faer::get_global_parallelism();
+                let mem = self.scratch.get_or_insert_with(|| {
+                    MemBuffer::new(chol.solve_in_place_scratch::<f64>(1, par))
+                });
+                rhs.par_iter_mut().skip(2).step_by(3).for_each(|v| *v = -*v);
+                let ldlt = LdltRef::new(chol, &f.values);
+                ldlt.solve_in_place_with_conj(
+                    Conj::No,
+                    MatMut::from_column_major_slice_mut(rhs, n, 1),
+                    par,
+                    MemStack::new(mem),
+                );
+            }
+        }
         self.solve_count += 1;
+        self.solve_total_seconds += t.elapsed().as_secs_f64();
     }
 }
 

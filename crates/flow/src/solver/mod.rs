@@ -18,13 +18,14 @@ pub mod linear;
 pub mod links;
 pub mod params;
 pub mod pattern;
+pub mod projection;
 pub mod quasi_steady;
 pub mod solution;
 pub mod stokes;
 pub mod transient;
 
 pub use assemble::State;
-pub use params::FlowParams;
+pub use params::{Factorisation, FlowParams};
 pub use quasi_steady::QuasiSteadySolver;
 pub use solution::{NodeLocation, Solution, TrackingNodes};
 pub use stokes::SolveInfo;

@@ -2,6 +2,18 @@
 
 use crate::error::{check_count, check_positive, FlowError};
 
+/// Which sparse factorisation preconditions the coupled velocity-pressure system (see
+/// [`linear`](super::linear)).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Factorisation {
+    /// `LDL^T` of the symmetric part of the sign-flipped matrix, AMD ordering: an approximate
+    /// inverse with several times less fill than the LU; the default.
+    #[default]
+    SymmetricLdlt,
+    /// Sparse LU with partial pivoting of the matrix itself (COLAMD ordering): exact, costlier.
+    Lu,
+}
+
 /// Power-law fluid and solver settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FlowParams {
@@ -36,6 +48,9 @@ pub struct FlowParams {
     /// cost model from the measured factorisation and iteration times); 0 refactorises every
     /// iteration (plain Picard).
     pub refactor_ratio: f64,
+    /// The factorisation that preconditions the linear solves (default
+    /// [`Factorisation::SymmetricLdlt`]).
+    pub factorisation: Factorisation,
 }
 
 impl Default for FlowParams {
@@ -52,6 +67,7 @@ impl Default for FlowParams {
             stabilisation: 1.0,
             non_orthogonal_limit: 1.0,
             refactor_ratio: 0.95,
+            factorisation: Factorisation::SymmetricLdlt,
         }
     }
 }

@@ -1,5 +1,5 @@
 //! The nonlinear inertia-free solve at one rotor position: Picard iteration on the viscosity
-//! (and on the deferred terms), each step a coupled sparse direct solve, Anderson-accelerated.
+//! (and on the deferred terms), each step a defect correction with sparse factors, Anderson-accelerated.
 
 use std::time::Instant;
 
@@ -34,6 +34,14 @@ pub struct SolveInfo {
     pub assemble_seconds: f64,
     /// Wall-clock time in factorisation and solves, s.
     pub linear_seconds: f64,
+    /// Wall-clock time in symbolic analyses, s (part of `linear_seconds`).
+    pub symbolic_seconds: f64,
+    /// Wall-clock time in numeric factorisations, s (part of `linear_seconds`).
+    pub factor_seconds: f64,
+    /// Wall-clock time in triangular solves with the factors, s (part of `linear_seconds`).
+    pub solve_seconds: f64,
+    /// Applications of the factors (triangular solves), polish included.
+    pub factor_solves: usize,
     /// Symbolic analyses done (0 when the pattern was reused).
     pub symbolic_factorisations: usize,
     /// Numeric LU factorisations done (0 when earlier factors served throughout).
@@ -167,8 +175,9 @@ fn scale_state(state: &State, scaling: Scaling, pin: Option<usize>, out: &mut [f
 /// fails to shrink by `params.refactor_ratio` per iteration, or earlier when the measured
 /// factorisation and iteration times say fresh factors save time (`refactor_pays`); a warm start
 /// (the previous rotor position or time step) needs about one factorisation or none. On
-/// convergence the last linear system is solved to round-off (iterative refinement), so the
-/// returned fluxes conserve mass exactly.
+/// convergence a pressure projection makes the continuity rows of the last linear system hold to
+/// round-off (see [`projection`](super::projection)), so the returned fluxes conserve mass
+/// exactly.
 #[allow(clippy::too_many_arguments)]
 pub fn solve_pose(
     ops: &PoseOperators,
@@ -182,9 +191,14 @@ pub fn solve_pose(
 ) -> Result<PoseSolution, FlowError> {
     let links = &ops.links;
     let n = links.n_cells();
+    solver.kind = params.factorisation;
     let pin = if links.closed { Some(0) } else { None };
     let symbolic_before = solver.symbolic_count;
     let numeric_before = solver.numeric_count;
+    let factor_before = solver.factor_total_seconds;
+    let solve_before = solver.solve_total_seconds;
+    let solves_before = solver.solve_count;
+    let symbolic_seconds_before = solver.symbolic_total_seconds;
     let mut info = SolveInfo::default();
     let mut x = initial;
     let mut lagged = Lagged::default();
@@ -369,7 +383,7 @@ pub fn solve_pose(
         });
     }
     let t1 = Instant::now();
-    polish(ops, solver, &sys, &mut r, info.iterations)?;
+    polish(ops, solver, &sys, pin, &mut r, info.iterations)?;
     info.linear_seconds += t1.elapsed().as_secs_f64();
     unscale(&sys, &r, &mut y);
     let mut link_flux = Vec::new();
@@ -378,6 +392,10 @@ pub fn solve_pose(
     diagnose(links, &link_flux, &boundary_flux, &mut info);
     info.symbolic_factorisations = solver.symbolic_count - symbolic_before;
     info.numeric_factorisations = solver.numeric_count - numeric_before;
+    info.factor_seconds = solver.factor_total_seconds - factor_before;
+    info.solve_seconds = solver.solve_total_seconds - solve_before;
+    info.factor_solves = solver.solve_count - solves_before;
+    info.symbolic_seconds = solver.symbolic_total_seconds - symbolic_seconds_before;
     ops.lag(params, &y, &mut lagged);
     Ok(PoseSolution {
         state: y,
@@ -416,21 +434,21 @@ fn refactor_pays(
     t_iter * now > solver.factor_seconds + t_iter * then
 }
 
-/// Solves the last assembled system `A x = b` to round-off by iterative refinement with the
-/// current factors (`x` holds the last iterate on entry), refactorising if that stalls.
+/// Makes the continuity rows of the last assembled system `A x = b` hold to round-off (`x`
+/// holds the last iterate on entry) by a pressure correction (see
+/// [`projection`](super::projection)), so the returned fluxes conserve mass exactly.
 ///
-/// Round-off is judged per kind of row: the continuity rows (mass balances) against their own
-/// gross size `|b_i| + sum_j |a_ij x_j|`, not against the momentum rows, whose inertia and wall
-/// terms can be far larger.
+/// Round-off is judged against the gross size of the continuity rows,
+/// `|b_i| + sum_j |a_ij x_j|`, not against the momentum rows, whose inertia and wall terms can
+/// be far larger.
 fn polish(
     ops: &PoseOperators,
     solver: &mut DirectSolver,
     sys: &System,
+    pin: Option<usize>,
     x: &mut [f64],
     iteration: usize,
 ) -> Result<(), FlowError> {
-    let n = x.len();
-    let mut r = vec![0.0; n];
     let pattern = &ops.pattern;
     let mut gross = sys.rhs.iter().map(|b| b.abs()).collect::<Vec<_>>();
     for (j, &xj) in x.iter().enumerate() {
@@ -438,49 +456,23 @@ fn polish(
             gross[pattern.row_idx[k]] += (sys.values[k] * xj).abs();
         }
     }
-    let scale = |block: usize| -> f64 {
-        gross
-            .iter()
-            .skip(block)
-            .step_by(3)
-            .fold(0.0f64, |m, v| m.max(*v))
-            .max(f64::MIN_POSITIVE)
-    };
-    let scales = [scale(0).max(scale(1)), scale(2)];
-    let measure = |r: &[f64]| -> f64 {
-        let mut worst: f64 = 0.0;
-        for (i, v) in r.iter().enumerate() {
-            let s = if i % 3 == 2 { scales[1] } else { scales[0] };
-            worst = worst.max(v.abs() / s);
-        }
-        worst
-    };
-    let mut last = f64::INFINITY;
-    for _ in 0..12 {
-        residual(pattern, &sys.values, x, &sys.rhs, &mut r);
-        let res = measure(&r);
-        if res <= 1e-15 {
-            return Ok(());
-        }
-        if res >= 0.5 * last {
-            // Stalled: at round-off if small enough, else the factors are too far off.
-            if res <= 1e-13 {
-                return Ok(());
-            }
-            break;
-        }
-        last = res;
-        solver.solve_in_place(&mut r);
-        x.iter_mut().zip(&r).for_each(|(xi, ri)| *xi += ri);
-    }
-    let scaling = Scaling {
-        mu: sys.mu_ref,
-        h: sys.h_ref,
-    };
-    solver.factorize(pattern, &sys.values, scaling, iteration)?;
-    r.copy_from_slice(&sys.rhs);
-    solver.solve_in_place(&mut r);
-    x.copy_from_slice(&r);
+    let scale = gross
+        .iter()
+        .skip(2)
+        .step_by(3)
+        .fold(0.0f64, |m, v| m.max(*v))
+        .max(f64::MIN_POSITIVE);
+    solver.projection.project(
+        pattern,
+        &sys.values,
+        pin,
+        x,
+        |x, r| {
+            residual(pattern, &sys.values, x, &sys.rhs, r);
+        },
+        scale,
+        iteration,
+    )?;
     Ok(())
 }
 
