@@ -1,4 +1,5 @@
 mod couette;
+mod factorisation;
 mod mixer;
 mod poiseuille;
 mod transient;
