@@ -27,6 +27,7 @@ fn solve(n: f64, factorisation: Factorisation) -> Solution {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "heavy: run with --release")]
 fn ldlt_and_lu_give_the_same_flow_down_to_n_0_2() {
     for n in [1.0, 0.5, 0.2] {
         let ldlt = solve(n, Factorisation::SymmetricLdlt);
