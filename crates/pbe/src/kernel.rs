@@ -7,6 +7,7 @@
 //! for the binary uniform kernel too.
 
 use crate::error::PbeError;
+use crate::ode::{LinearSolver, RhsResult};
 
 /// Relative tolerance on the mass balance of each column of a user table.
 const TABLE_MASS_TOLERANCE: f64 = 1e-10;
@@ -303,6 +304,107 @@ impl BreakupOperator {
             }
         }
     }
+
+    /// Solves `(I - gamma A) x = b` in place (`b` becomes `x`), with `A` the operator of
+    /// [`Self::apply`] and `inv_diag[p] = 1 / (1 + gamma rates[p])` (see
+    /// [`Self::shifted_inverse_diagonal`]), in O(nonzeros) work.
+    ///
+    /// `A` is upper triangular (fragments are smaller than their parent), so back substitution
+    /// from the largest class down,
+    ///
+    /// ```text
+    /// x_p = (b_p + gamma sum_{q > p} beta(p, q) rates_q x_q) / (1 + gamma rates_p),
+    /// ```
+    ///
+    /// is exact: each `x_q` is final when reached and is then scattered to its daughters. With
+    /// `gamma >= 0` and non-negative rates no division by zero or cancellation in the diagonal
+    /// can occur.
+    pub fn solve_shifted(&self, rates: &[f64], gamma: f64, inv_diag: &[f64], b: &mut [f64]) {
+        let p_max = self.classes;
+        debug_assert!(rates.len() == p_max && inv_diag.len() == p_max && b.len() == p_max);
+        match &self.births {
+            Births::Sparse {
+                start,
+                daughter,
+                coef,
+            } => {
+                for q in (0..p_max).rev() {
+                    let x = b[q] * inv_diag[q];
+                    b[q] = x;
+                    let r = gamma * rates[q] * x;
+                    if r == 0.0 {
+                        continue;
+                    }
+                    for k in start[q]..start[q + 1] {
+                        b[daughter[k] as usize] += coef[k] * r;
+                    }
+                }
+            }
+            Births::BinaryUniform => {
+                let mut suffix = 0.0;
+                for i in (0..p_max).rev() {
+                    let x = (b[i] + gamma * suffix) * inv_diag[i];
+                    b[i] = x;
+                    let q = i + 1;
+                    if q >= 2 {
+                        suffix += 2.0 * rates[i] * x / (q - 1) as f64;
+                    }
+                }
+            }
+        }
+    }
+
+    /// `inv_diag[p] = 1 / (1 + gamma rates[p])`, the diagonal of [`Self::solve_shifted`].
+    pub fn shifted_inverse_diagonal(rates: &[f64], gamma: f64, inv_diag: &mut [f64]) {
+        for (d, &r) in inv_diag.iter_mut().zip(rates) {
+            *d = 1.0 / (1.0 + gamma * r);
+        }
+    }
+}
+
+/// The linear solves of the chord iteration ([`crate::ode::newton`]) for `dn/dt = A n`: `J = A`
+/// exactly (the problem is linear), `I - gamma A` triangular ([`BreakupOperator::solve_shifted`],
+/// O(nonzeros) per solve, P divisions per setup), its spectral radius `max_p f_p`.
+pub struct BreakupSolver<'a> {
+    op: &'a BreakupOperator,
+    rates: &'a [f64],
+    gamma: f64,
+    inv_diag: Vec<f64>,
+    rho: f64,
+}
+
+impl<'a> BreakupSolver<'a> {
+    /// A solver for `op` with the breakup frequencies `rates` (1/s, index `p - 1`).
+    pub fn new(op: &'a BreakupOperator, rates: &'a [f64]) -> Self {
+        BreakupSolver {
+            op,
+            rates,
+            gamma: f64::NAN,
+            inv_diag: vec![0.0; rates.len()],
+            rho: rates.iter().cloned().fold(0.0, f64::max),
+        }
+    }
+}
+
+impl LinearSolver for BreakupSolver<'_> {
+    fn setup(&mut self, _t: f64, _y: &[f64], gamma: f64) -> RhsResult {
+        if gamma != self.gamma {
+            BreakupOperator::shifted_inverse_diagonal(self.rates, gamma, &mut self.inv_diag);
+            self.gamma = gamma;
+        }
+        Ok(())
+    }
+
+    fn solve(&mut self, b: &mut [f64]) -> RhsResult {
+        self.op
+            .solve_shifted(self.rates, self.gamma, &self.inv_diag, b);
+        Ok(())
+    }
+
+    /// The eigenvalues of the triangular `A` are `-f_p`.
+    fn spectral_radius(&self) -> Option<f64> {
+        Some(self.rho)
+    }
 }
 
 #[cfg(test)]
@@ -422,6 +524,58 @@ mod tests {
                 (d[p - 1] - dense).abs() <= 1e-13 * dense.abs().max(1.0),
                 "p={p}"
             );
+        }
+    }
+
+    /// `solve_shifted` inverts `I - gamma A`: applying `I - gamma A` to its result gives back `b`,
+    /// for each kernel and a user table.
+    #[test]
+    fn shifted_solve_inverts_the_operator() {
+        let classes = 97;
+        let mut beta = vec![0.0; classes * classes];
+        for q in 2..=classes {
+            // Binary into p and q - p with weights from a hat: a table with a dense column.
+            let w: Vec<f64> = (1..q).map(|p| 1.0 + (p * (q - p)) as f64).collect();
+            let mass: f64 = (1..q).map(|p| p as f64 * w[p - 1]).sum();
+            for p in 1..q {
+                beta[(p - 1) * classes + (q - 1)] = w[p - 1] * q as f64 / mass;
+            }
+        }
+        let table = Kernel::Table(KernelTable::new(classes, beta).unwrap());
+        for kernel in [Kernel::Ternary, Kernel::BinaryUniform, table] {
+            let op = kernel.compile(classes).unwrap();
+            let rates: Vec<f64> = (1..=classes)
+                .map(|p| {
+                    if op.can_break(p) {
+                        0.1 * (p as f64).powf(1.5)
+                    } else {
+                        0.0
+                    }
+                })
+                .collect();
+            let b: Vec<f64> = (1..=classes).map(|p| (p as f64 * 0.7).cos()).collect();
+            for gamma in [0.0, 0.01, 3.0, 1e4] {
+                let mut inv_diag = vec![0.0; classes];
+                BreakupOperator::shifted_inverse_diagonal(&rates, gamma, &mut inv_diag);
+                let mut x = b.clone();
+                op.solve_shifted(&rates, gamma, &inv_diag, &mut x);
+                let mut ax = vec![0.0; classes];
+                op.apply(&rates, &x, &mut ax);
+                let scale = x
+                    .iter()
+                    .zip(&rates)
+                    .map(|(x, r)| (1.0 + gamma * r) * x.abs())
+                    .fold(1.0, f64::max);
+                for p in 0..classes {
+                    let back = x[p] - gamma * ax[p];
+                    assert!(
+                        (back - b[p]).abs() <= 1e-13 * scale,
+                        "{kernel:?} gamma={gamma} p={}: {back} vs {}",
+                        p + 1,
+                        b[p]
+                    );
+                }
+            }
         }
     }
 

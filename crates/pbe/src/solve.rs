@@ -3,17 +3,34 @@
 
 use crate::error::{check_non_negative, PbeError};
 use crate::exact::solve_exact;
-use crate::kernel::Kernel;
+use crate::kernel::{BreakupSolver, Kernel};
 use crate::moments::Moments;
-use crate::ode::{solve_adams, AdamsOptions, Atol, Status};
+use crate::ode::{solve_adams, solve_adams_newton, AdamsOptions, Atol, Status};
 use crate::rates::check_rates;
 
 /// How to integrate.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Method {
-    /// The variable-step, variable-order Adams-Moulton integrator of [`crate::ode`], as the paper
-    /// used LSODE's non-stiff method.
+    /// The variable-step, variable-order Adams-Moulton integrator of [`crate::ode`] (the paper's
+    /// LSODE Adams formulas), its corrector solved by the chord iteration of
+    /// [`crate::ode::newton`] with the exact Jacobian: the breakup matrix is triangular, so each
+    /// solve is a back substitution in O(P) ([`crate::kernel::BreakupOperator::solve_shifted`]),
+    /// and its spectral radius is `max_p f_p`, which keeps orders >= 3 inside their stability
+    /// intervals. Same tolerances, same error control as [`Method::AdamsFunctional`], steps no
+    /// longer bounded by the functional iteration.
     Adams {
+        /// Relative tolerance (default 1e-8).
+        rtol: f64,
+        /// Absolute tolerance, in the units of `n` (default 1e-12).
+        atol: f64,
+        /// Highest order, 1 ..= 12 (default 12).
+        max_order: usize,
+        /// Largest number of steps (default 500 000).
+        max_steps: usize,
+    },
+    /// The same Adams-Moulton formulas with LSODE's functional iteration (`MF = 10`, the paper's
+    /// setting), and the stability-bounded mode of [`crate::ode::stiffness`].
+    AdamsFunctional {
         /// Relative tolerance (default 1e-8).
         rtol: f64,
         /// Absolute tolerance, in the units of `n` (default 1e-12).
@@ -43,6 +60,7 @@ impl Method {
     pub fn name(&self) -> &'static str {
         match self {
             Method::Adams { .. } => "adams",
+            Method::AdamsFunctional { .. } => "adams-functional",
             Method::Exact => "exact",
         }
     }
@@ -62,7 +80,7 @@ pub struct PbeProblem {
 /// What the integration did.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SolveInfo {
-    /// `"adams"` or `"exact"`.
+    /// `"adams"`, `"adams-functional"` or `"exact"`.
     pub method: &'static str,
     /// Whether every requested time was reached.
     pub success: bool,
@@ -142,6 +160,12 @@ pub fn solve(
             atol,
             max_order,
             max_steps,
+        }
+        | Method::AdamsFunctional {
+            rtol,
+            atol,
+            max_order,
+            max_steps,
         } => {
             let opts = AdamsOptions {
                 rtol,
@@ -155,9 +179,14 @@ pub fn solve(
                 op.apply(rates, n, dndt);
                 Ok(())
             };
-            let sol = solve_adams(rhs, 0.0, &problem.n0, t_eval, &opts)?;
+            let sol = if let Method::Adams { .. } = method {
+                let mut solver = BreakupSolver::new(&op, rates);
+                solve_adams_newton(rhs, &mut solver, 0.0, &problem.n0, t_eval, &opts)?
+            } else {
+                solve_adams(rhs, 0.0, &problem.n0, t_eval, &opts)?
+            };
             let info = SolveInfo {
-                method: "adams",
+                method: method.name(),
                 success: sol.status == Status::Success,
                 message: sol.message.clone(),
                 nfev: sol.stats.nfev,
@@ -256,13 +285,25 @@ mod tests {
             problem.kernel = kernel.clone();
             let t = log_times(1e-2, 1e4, 25);
             let exact = solve(&problem, &t, &Method::Exact).unwrap();
-            for rtol in [1e-6, 1e-8, 1e-10] {
+            for (rtol, newton) in [1e-6, 1e-8, 1e-10]
+                .into_iter()
+                .flat_map(|r| [(r, true), (r, false)])
+            {
                 let atol = 1e-14;
-                let method = Method::Adams {
-                    rtol,
-                    atol,
-                    max_order: 12,
-                    max_steps: 1_000_000,
+                let method = if newton {
+                    Method::Adams {
+                        rtol,
+                        atol,
+                        max_order: 12,
+                        max_steps: 1_000_000,
+                    }
+                } else {
+                    Method::AdamsFunctional {
+                        rtol,
+                        atol,
+                        max_order: 12,
+                        max_steps: 1_000_000,
+                    }
                 };
                 let adams = solve(&problem, &t, &method).unwrap();
                 assert!(adams.info.success, "{}", adams.info.message);
@@ -278,7 +319,11 @@ mod tests {
                         err / scale
                     })
                     .fold(0.0, f64::max);
-                println!("{kernel:?} rtol={rtol:e}: worst error / tolerance = {worst:.2}");
+                println!(
+                    "{kernel:?} {} rtol={rtol:e}: worst error / tolerance = {worst:.2}, {} steps",
+                    method.name(),
+                    adams.info.nsteps
+                );
                 assert!(
                     worst < 20.0,
                     "{kernel:?} rtol={rtol}: error {worst} tolerances"

@@ -29,16 +29,35 @@
 
 use super::adams::MAX_ORDER;
 use super::error::{OdeError, RhsResult};
+use super::newton::{ChordState, LinearSolver};
 use super::nordsieck::Nordsieck;
 use super::norm::{wrms, wrms_difference, BadWeight};
 use super::solution::Status;
-use super::stiffness::{StiffnessMonitor, BOUNDED_EVALUATIONS, MIN_HORIZON_STEPS, SAFETY};
+use super::stiffness::{
+    StiffnessMonitor, BOUNDED_EVALUATIONS, MIN_HORIZON_STEPS, REDUCE_FRACTION, SAFETY,
+};
 
 /// Corrector evaluations per attempt (LSODE's `MAXCOR`).
 const MAX_CORRECTOR_ITERATIONS: usize = 3;
 /// Consecutive failures of one kind in one step before giving up (LSODE's `MXNCF`, and the
 /// `KFLAG = -10` limit of the error test).
 const MAX_FAILURES: u32 = 10;
+
+/// What a corrector iteration achieved.
+#[derive(Debug, Default)]
+struct Corrected {
+    converged: bool,
+    /// The index of the last iteration (0: one evaluation).
+    iterations: usize,
+    /// The norm of the last change of the correction.
+    del: f64,
+    /// The norm of the correction (meaningful when `iterations > 0`).
+    norm: f64,
+    /// An eigenvalue estimate (functional iteration with two or more evaluations).
+    estimate: Option<super::stiffness::Estimate>,
+    /// Whether an evaluation was taken only for the estimate.
+    probed: bool,
+}
 
 /// What one call of [`AdamsStepper::step`] achieved.
 #[derive(Debug)]
@@ -79,6 +98,8 @@ pub(crate) struct AdamsStepper {
     pub max_order_used: usize,
     pub last_step: f64,
     pub stiffness: StiffnessMonitor,
+    /// The chord iteration's state (unused with functional iteration).
+    pub chord: ChordState,
     /// The last output time: the horizon of [`super::stiffness`].
     t_last: f64,
 }
@@ -122,13 +143,21 @@ impl AdamsStepper {
             max_order_used: 0,
             last_step: 0.0,
             stiffness: StiffnessMonitor::default(),
+            chord: ChordState::default(),
             t_last,
         }
     }
 
     /// Takes one accepted step, retrying with smaller steps (and lower orders) as needed. With
     /// `t_stop`, a step that would pass it is shortened to end exactly on it.
-    pub fn step<F>(&mut self, f: &mut F, t_stop: Option<f64>) -> Result<StepOutcome, OdeError>
+    /// With `solver`, the corrector is solved by the chord iteration of [`super::newton`];
+    /// without, by functional iteration.
+    pub fn step<F>(
+        &mut self,
+        f: &mut F,
+        mut solver: Option<&mut dyn LinearSolver>,
+        t_stop: Option<f64>,
+    ) -> Result<StepOutcome, OdeError>
     where
         F: FnMut(f64, &[f64], &mut [f64]) -> RhsResult,
     {
@@ -174,63 +203,18 @@ impl AdamsStepper {
             let l0 = self.nord.coefficients().l(q)[0];
             let conit = 0.5 / (q + 2) as f64;
             let bounded = self.stiffness.bounded();
-            let min_evaluations = self.stiffness.min_evaluations();
             self.nord.predict(target);
-
-            let mut converged = false;
-            let mut del_prev = 0.0;
-            let mut del = 0.0;
-            let mut norm = 0.0;
-            let mut iterations = 0;
-            let mut estimate = None;
-            // Whether an evaluation was taken that LSODE's test would not have asked for.
-            let mut probed = false;
-            for m in 0..MAX_CORRECTOR_ITERATIONS {
-                let last = bounded && m + 1 == BOUNDED_EVALUATIONS;
-                let c = self.nord.evaluate_and_correct(f, m, last)?;
-                (del, norm) = (c.del, c.norm);
-                self.nfev += 1;
-                if !del.is_finite() {
-                    if !self.nord.derivative_is_finite() {
-                        return Err(self.nord.non_finite_error());
-                    }
-                    // The iterate overflowed the weights: a diverging iteration.
-                    break;
-                }
-                iterations = m;
-                if m > 0 {
-                    // A probe's evaluation is not LSODE's: it leaves the rate estimate alone, so
-                    // the iteration counts of the following steps are not disturbed.
-                    if !probed {
-                        self.conv_rate = (0.2 * self.conv_rate).max(del / del_prev);
-                    }
-                    estimate = Some(self.stiffness.estimate(q, h, l0, del, del_prev, c.dot));
-                }
-                if bounded {
-                    // P(EC)^2: a fixed number of evaluations, unless the iteration diverges.
-                    if m >= 1 && del > 2.0 * del_prev {
-                        break;
-                    }
-                    if m + 1 == BOUNDED_EVALUATIONS {
-                        converged = true;
-                        break;
-                    }
-                } else {
-                    let dcon = del * (1.5 * self.conv_rate).min(1.0) * gamma / conit;
-                    if dcon <= 1.0 {
-                        if m + 1 >= min_evaluations {
-                            converged = true;
-                            break;
-                        }
-                        probed = true;
-                    }
-                    if m >= 1 && del > 2.0 * del_prev {
-                        break;
-                    }
-                }
-                del_prev = del;
-            }
-
+            let Corrected {
+                converged,
+                iterations,
+                del,
+                norm,
+                estimate,
+                probed,
+            } = match solver {
+                Some(ref mut s) => self.correct_newton(f, &mut **s, gamma, conit)?,
+                None => self.correct_functional(f, q, h, l0, gamma, conit)?,
+            };
             if !converged {
                 self.ncorrector_failures += 1;
                 corrector_failures += 1;
@@ -238,6 +222,11 @@ impl AdamsStepper {
                 self.max_growth = 2.0;
                 if bounded {
                     self.stiffness.leave();
+                }
+                if solver.is_some() && !self.chord.current {
+                    // An older setup: retry the same step with a fresh one (LSODE's ICF = 1).
+                    self.chord.force = true;
+                    continue;
                 }
                 if h.abs() <= h_floor * 1.00001 {
                     return Ok(self.too_small(t_old, h, h_floor, "the corrector did not converge"));
@@ -267,17 +256,22 @@ impl AdamsStepper {
                 self.last_step = h;
                 self.last_order = q;
                 self.max_order_used = self.max_order_used.max(q);
-                let horizon = self.horizon_ok();
-                let t_new = self.nord.time();
-                let enter = self
-                    .stiffness
-                    .accepted(q, h, t_new, self.nfev, estimate, probed, horizon);
                 self.steps_to_decision -= 1;
-                if enter && self.enter_bounded(h_floor) {
-                    return Ok(StepOutcome::Accepted);
+                if solver.is_some() {
+                    self.chord.current = false;
+                    self.chord.steps_since += 1;
+                } else {
+                    let horizon = self.horizon_ok();
+                    let t_new = self.nord.time();
+                    let enter = self
+                        .stiffness
+                        .accepted(q, h, t_new, self.nfev, estimate, probed, horizon);
+                    if enter && self.enter_bounded(h_floor) {
+                        return Ok(StepOutcome::Accepted);
+                    }
                 }
-                if self.stiffness.beyond_bound(q, h) {
-                    let rh = self.stiffness.ratio_cap(q, h);
+                if self.beyond_bound(q, h) {
+                    let rh = self.ratio_cap(q, h);
                     self.change_step(rh, h_floor);
                 } else if self.steps_to_decision == 0 {
                     self.decide_after_success(dsm, h_floor);
@@ -325,21 +319,180 @@ impl AdamsStepper {
         }
     }
 
+    /// LSODE's functional iteration (with the probes and the P(EC)^2 scheme of
+    /// [`super::stiffness`]) on the predicted array.
+    fn correct_functional<F>(
+        &mut self,
+        f: &mut F,
+        q: usize,
+        h: f64,
+        l0: f64,
+        gamma: f64,
+        conit: f64,
+    ) -> Result<Corrected, OdeError>
+    where
+        F: FnMut(f64, &[f64], &mut [f64]) -> RhsResult,
+    {
+        let bounded = self.stiffness.bounded();
+        let min_evaluations = self.stiffness.min_evaluations();
+        let mut converged = false;
+        let mut del_prev = 0.0;
+        let mut del = 0.0;
+        let mut norm = 0.0;
+        let mut iterations = 0;
+        let mut estimate = None;
+        // Whether an evaluation was taken that LSODE's test would not have asked for.
+        let mut probed = false;
+        for m in 0..MAX_CORRECTOR_ITERATIONS {
+            let last = bounded && m + 1 == BOUNDED_EVALUATIONS;
+            let c = self.nord.evaluate_and_correct(f, m, last)?;
+            (del, norm) = (c.del, c.norm);
+            self.nfev += 1;
+            if !del.is_finite() {
+                if !self.nord.derivative_is_finite() {
+                    return Err(self.nord.non_finite_error());
+                }
+                // The iterate overflowed the weights: a diverging iteration.
+                break;
+            }
+            iterations = m;
+            if m > 0 {
+                // A probe's evaluation is not LSODE's: it leaves the rate estimate alone, so
+                // the iteration counts of the following steps are not disturbed.
+                if !probed {
+                    self.conv_rate = (0.2 * self.conv_rate).max(del / del_prev);
+                }
+                estimate = Some(self.stiffness.estimate(q, h, l0, del, del_prev, c.dot));
+            }
+            if bounded {
+                // P(EC)^2: a fixed number of evaluations, unless the iteration diverges.
+                if m >= 1 && del > 2.0 * del_prev {
+                    break;
+                }
+                if m + 1 == BOUNDED_EVALUATIONS {
+                    converged = true;
+                    break;
+                }
+            } else {
+                let dcon = del * (1.5 * self.conv_rate).min(1.0) * gamma / conit;
+                if dcon <= 1.0 {
+                    if m + 1 >= min_evaluations {
+                        converged = true;
+                        break;
+                    }
+                    probed = true;
+                }
+                if m >= 1 && del > 2.0 * del_prev {
+                    break;
+                }
+            }
+            del_prev = del;
+        }
+        Ok(Corrected {
+            converged,
+            iterations,
+            del,
+            norm,
+            estimate,
+            probed,
+        })
+    }
+
+    /// The chord iteration of [`super::newton`] on the predicted array, after a setup of
+    /// `solver` when one is due.
+    fn correct_newton<F>(
+        &mut self,
+        f: &mut F,
+        solver: &mut dyn LinearSolver,
+        gamma: f64,
+        conit: f64,
+    ) -> Result<Corrected, OdeError>
+    where
+        F: FnMut(f64, &[f64], &mut [f64]) -> RhsResult,
+    {
+        let q = self.nord.order();
+        let g = self.nord.step_size() * self.nord.coefficients().l(q)[0];
+        let t = self.nord.time();
+        if self.chord.force || self.chord.needs_setup(g) {
+            solver
+                .setup(t, self.nord.state(), g)
+                .map_err(|source| OdeError::Rhs { t, source })?;
+            self.chord.gamma = g;
+            self.chord.steps_since = 0;
+            self.chord.current = true;
+            self.chord.force = false;
+            self.chord.setups += 1;
+            self.chord.rho = solver.spectral_radius();
+            self.conv_rate = 0.7;
+        }
+        let mut c = Corrected::default();
+        let mut del_prev = 0.0;
+        for m in 0..MAX_CORRECTOR_ITERATIONS {
+            let r = self.nord.newton_correct(f, solver, m)?;
+            self.nfev += 1;
+            self.chord.solves += 1;
+            (c.del, c.norm) = (r.del, r.norm);
+            if !(r.del.is_finite() && r.norm.is_finite()) {
+                if !self.nord.derivative_is_finite() {
+                    return Err(self.nord.non_finite_error());
+                }
+                break;
+            }
+            c.iterations = m;
+            if m > 0 {
+                self.conv_rate = (0.2 * self.conv_rate).max(r.del / del_prev);
+            }
+            let dcon = r.del * (1.5 * self.conv_rate).min(1.0) * gamma / conit;
+            if dcon <= 1.0 {
+                c.converged = true;
+                break;
+            }
+            if m >= 1 && r.del > 2.0 * del_prev {
+                break;
+            }
+            del_prev = r.del;
+        }
+        // After the first solve del = norm = ||e||.
+        Ok(c)
+    }
+
     /// The order and step ratio with the largest `rh` among orders `q - 1`, `q` and (when
     /// `rhup > 0`) `q + 1`; in the bounded mode each ratio is first capped by its order's
     /// stability interval.
     fn choose(&self, dsm: f64, rhup: f64) -> (usize, f64) {
         let q = self.nord.order();
         let (rhdn, rhsm, rhup) = self.ratios(dsm, rhup);
-        if self.stiffness.bounded() {
+        if self.stiffness.bounded() || self.chord.rho.is_some() {
             let h = self.nord.step_size();
-            let cap = |order: usize, rh: f64| rh.min(self.stiffness.ratio_cap(order, h));
+            let cap = |order: usize, rh: f64| rh.min(self.ratio_cap(order, h));
             let rhdn = if q > 1 { cap(q - 1, rhdn) } else { 0.0 };
             let rhup = if rhup > 0.0 { cap(q + 1, rhup) } else { 0.0 };
             pick(q, rhdn, cap(q, rhsm), rhup)
         } else {
             pick(q, rhdn, rhsm, rhup)
         }
+    }
+
+    /// The largest step ratio that keeps order `q` inside its stability bound: in the bounded
+    /// mode that of [`super::stiffness`]; with the chord iteration and a spectral radius `rho`,
+    /// `SAFETY beta(q, SOLVED) / (|h| rho)`; else infinite.
+    fn ratio_cap(&self, q: usize, h: f64) -> f64 {
+        if self.stiffness.bounded() {
+            return self.stiffness.ratio_cap(q, h);
+        }
+        match self.chord.rho {
+            Some(rho) if rho > 0.0 => SAFETY * self.stiffness.solved_cap(q) / (h.abs() * rho),
+            _ => f64::INFINITY,
+        }
+    }
+
+    /// Whether a step of `h` at order `q` is beyond [`REDUCE_FRACTION`] of its stability bound
+    /// (it is then reduced to the bound at once).
+    fn beyond_bound(&self, q: usize, h: f64) -> bool {
+        if self.stiffness.bounded() {
+            return self.stiffness.beyond_bound(q, h);
+        }
+        self.ratio_cap(q, h) < SAFETY / REDUCE_FRACTION
     }
 
     /// LSODE's `rhdn`, `rhsm` (from `dsm`) and `rhup` (given) for the current order.

@@ -68,6 +68,7 @@ pub mod control;
 mod corrector;
 mod error;
 pub mod initial_step;
+pub mod newton;
 pub mod nordsieck;
 pub mod norm;
 mod options;
@@ -86,7 +87,8 @@ mod tests;
 
 pub use adams::{AdamsCoefficients, MAX_ORDER};
 pub use error::{OdeError, RhsResult};
+pub use newton::LinearSolver;
 pub use nordsieck::Nordsieck;
 pub use options::{AdamsOptions, Atol, MIN_RTOL};
 pub use solution::{OdeSolution, OdeStats, Status};
-pub use solve::solve_adams;
+pub use solve::{solve_adams, solve_adams_newton};

@@ -28,6 +28,7 @@
 use super::adams::{AdamsCoefficients, MAX_ORDER};
 use super::corrector::{correct, CorrectView, Iteration};
 use super::error::{evaluate, non_finite, OdeError, RhsResult};
+use super::newton::LinearSolver;
 use super::norm::{set_inverse_weights, BadWeight};
 use super::pascal::shift;
 use super::update::{rescale, update, AtolRef};
@@ -192,6 +193,34 @@ impl Nordsieck {
         Ok(())
     }
 
+    /// One fixed step of size `h` at order `q` with the chord iteration of [`super::newton`]:
+    /// predict, `solver.setup` with `gamma = h l_0` at the predicted state, `iterations` (>= 1)
+    /// solves without a convergence test, then update.
+    pub fn step_newton<F>(
+        &mut self,
+        f: &mut F,
+        solver: &mut dyn LinearSolver,
+        iterations: usize,
+    ) -> Result<(), OdeError>
+    where
+        F: FnMut(f64, &[f64], &mut [f64]) -> RhsResult,
+    {
+        assert!(iterations >= 1, "at least one corrector evaluation");
+        self.predict(None);
+        let gamma = self.h * self.coef.l(self.q)[0];
+        solver
+            .setup(self.t, &self.z[..self.n], gamma)
+            .map_err(|source| OdeError::Rhs { t: self.t, source })?;
+        for m in 0..iterations {
+            let del = self.newton_correct(f, solver, m)?.del;
+            if !del.is_finite() {
+                return Err(self.non_finite_error());
+            }
+        }
+        self.accept();
+        Ok(())
+    }
+
     /// `y(t) = sum_j z_j s^j`, `s = (t - t_n) / h` (LSODE's `INTDY` with `K = 0`), by Horner's rule.
     /// Meant for `t` within the last step; `t = t_n` returns `z_0` exactly.
     pub fn interpolate(&self, t: f64, out: &mut [f64]) {
@@ -267,6 +296,63 @@ impl Nordsieck {
             } else {
                 sum(sums.dx) / n as f64
             },
+        })
+    }
+
+    /// Step 2 with the chord iteration of [`super::newton`], iteration `m` (from 0): evaluates
+    /// `f(t_{n+1}, y^(m))`, solves `M d = h f - z_1 - e^(m)` with `solver` (set up by the caller),
+    /// then `e^(m+1) = e^(m) + d`, `y^(m+1) = z_0 + l_0 e^(m+1)`. Returns `||d||` and
+    /// `||e^(m+1)||` (not finite if `f`, the solve or the iterate is not); `dot` is NaN.
+    pub(crate) fn newton_correct<F>(
+        &mut self,
+        f: &mut F,
+        solver: &mut dyn LinearSolver,
+        m: usize,
+    ) -> Result<Correction, OdeError>
+    where
+        F: FnMut(f64, &[f64], &mut [f64]) -> RhsResult,
+    {
+        let n = self.n;
+        let (z0, rest) = self.z.split_at(n);
+        let z1 = &rest[..n];
+        let h = self.h;
+        let d = &mut self.dcor;
+        if m == 0 {
+            evaluate(f, self.t, z0, &mut self.fv)?;
+            for ((d, &fv), &z1) in d.iter_mut().zip(&self.fv).zip(z1) {
+                *d = h * fv - z1;
+            }
+        } else {
+            evaluate(f, self.t, &self.y, &mut self.fv)?;
+            for (((d, &fv), &z1), &a) in d.iter_mut().zip(&self.fv).zip(z1).zip(&self.acor) {
+                *d = h * fv - z1 - a;
+            }
+        }
+        solver
+            .solve(d)
+            .map_err(|source| OdeError::Rhs { t: self.t, source })?;
+        let l0 = self.coef.l(self.q)[0];
+        let (mut dd, mut ee) = ([0.0; 4], [0.0; 4]);
+        let lanes = |k: usize| k % 4;
+        for (i, ((a, y), (&di, &w))) in self
+            .acor
+            .iter_mut()
+            .zip(self.y.iter_mut())
+            .zip(d.iter().zip(&self.inv_w))
+            .enumerate()
+        {
+            let e = if m == 0 { di } else { *a + di };
+            *a = e;
+            *y = z0[i] + l0 * e;
+            let (dw, ew) = (di * w, e * w);
+            dd[lanes(i)] += dw * dw;
+            ee[lanes(i)] += ew * ew;
+        }
+        let rms = |a: [f64; 4]| (((a[0] + a[1]) + (a[2] + a[3])) / n as f64).sqrt();
+        Ok(Correction {
+            del: rms(dd),
+            norm: rms(ee),
+            dot: f64::NAN,
         })
     }
 
@@ -561,7 +647,36 @@ mod tests {
     }
 
     /// Global error at t = T of fixed steps h, h/2, h/4 from the exact history.
-    fn global_errors(q: usize, h0: f64, t_end: f64, problem: &str) -> [f64; 3] {
+    /// `(I - gamma J)^-1` for the decay (`J = -1`) and the rotation (`J = [[0, 1], [-1, 0]]`).
+    struct Exact2x2 {
+        n: usize,
+        inverse: [f64; 4],
+    }
+
+    impl LinearSolver for Exact2x2 {
+        fn setup(&mut self, _t: f64, _y: &[f64], g: f64) -> RhsResult {
+            self.inverse = if self.n == 1 {
+                [1.0 / (1.0 + g), 0.0, 0.0, 0.0]
+            } else {
+                let d = 1.0 + g * g;
+                [1.0 / d, g / d, -g / d, 1.0 / d]
+            };
+            Ok(())
+        }
+        fn solve(&mut self, b: &mut [f64]) -> RhsResult {
+            let m = self.inverse;
+            if self.n == 1 {
+                b[0] *= m[0];
+            } else {
+                let (x, y) = (b[0], b[1]);
+                b[0] = m[0] * x + m[1] * y;
+                b[1] = m[2] * x + m[3] * y;
+            }
+            Ok(())
+        }
+    }
+
+    fn global_errors(q: usize, h0: f64, t_end: f64, problem: &str, newton: bool) -> [f64; 3] {
         let mut errs = [0.0; 3];
         for (k, err) in errs.iter_mut().enumerate() {
             let h = h0 / (1 << k) as f64;
@@ -599,8 +714,16 @@ mod tests {
                 }
                 Ok(())
             };
+            let mut solver = Exact2x2 {
+                n,
+                inverse: [0.0; 4],
+            };
             for _ in 0..steps {
-                nord.step(&mut rhs, 3).unwrap();
+                if newton {
+                    nord.step_newton(&mut rhs, &mut solver, 2).unwrap();
+                } else {
+                    nord.step(&mut rhs, 3).unwrap();
+                }
             }
             let t = nord.time();
             *err = if n == 1 {
@@ -627,13 +750,18 @@ mod tests {
             0.02, 0.05, 0.1, 0.1, 0.1, 0.2, 0.2, 0.25, 0.4, 0.5, 0.5, 0.5,
         ];
         let rotation_h0 = [0.02, 0.05, 0.1, 0.1, 0.1, 0.2, 0.2, 0.2, 0.6, 0.6, 0.6, 0.6];
-        for (problem, h0) in [("decay", decay_h0), ("rotation", rotation_h0)] {
+        for (problem, h0, newton) in [
+            ("decay", decay_h0, false),
+            ("rotation", rotation_h0, false),
+            ("decay", decay_h0, true),
+            ("rotation", rotation_h0, true),
+        ] {
             for q in 1..=MAX_ORDER {
-                let e = global_errors(q, h0[q - 1], 2.0, problem);
+                let e = global_errors(q, h0[q - 1], 2.0, problem, newton);
                 let p1 = (e[0] / e[1]).log2();
                 let p2 = (e[1] / e[2]).log2();
                 println!(
-                    "{problem:8} q = {q:2}, h0 = {:4}: errors {:.2e} {:.2e} {:.2e}, orders \
+                    "{problem:8} newton {newton} q = {q:2}, h0 = {:4}: errors {:.2e} {:.2e} {:.2e}, orders \
                      {p1:.3} {p2:.3}",
                     h0[q - 1],
                     e[0],

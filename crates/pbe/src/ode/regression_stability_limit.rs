@@ -8,7 +8,7 @@
 
 use super::*;
 use crate::exact::solve_exact;
-use crate::kernel::{BreakupOperator, Kernel};
+use crate::kernel::{BreakupOperator, BreakupSolver, Kernel};
 use crate::rates::{rates_from_law, CriticalStressLaw, FrequencyTable, Interpolation, OutOfRange};
 
 /// The default case: P = 100, monodisperse in the largest class, ternary kernel, rates
@@ -54,6 +54,31 @@ fn paper_case() -> (BreakupOperator, Vec<f64>, Vec<f64>, Vec<f64>) {
     (op, rates, n0, t)
 }
 
+/// `max_k max_p |a - e| / (rtol max_p e + atol)` against the exact solution at every output.
+fn error_against_exact(
+    sol: &OdeSolution,
+    op: &BreakupOperator,
+    rates: &[f64],
+    n0: &[f64],
+    t: &[f64],
+    rtol: f64,
+    atol: f64,
+) -> f64 {
+    let (exact, _) = solve_exact(op, rates, n0, t);
+    let classes = n0.len();
+    (0..t.len())
+        .map(|k| {
+            let (a, e) = (sol.y_at(k), &exact[k * classes..(k + 1) * classes]);
+            let scale = rtol * e.iter().cloned().fold(0.0, f64::max) + atol;
+            a.iter()
+                .zip(e)
+                .map(|(a, e)| (a - e).abs())
+                .fold(0.0, f64::max)
+                / scale
+        })
+        .fold(0.0, f64::max)
+}
+
 /// The paper's case at the case's tolerances (rtol 1e-8, atol 1e-12): at most 5000 steps and
 /// 9000 evaluations (measured 3342 and 6532; LSODE's selection took 17 055 and 19 858), reported
 /// as stability-limited, and within 20 tolerances of the exact solution at the distribution's
@@ -83,19 +108,7 @@ fn paper_case_takes_far_fewer_steps_and_stays_accurate() {
     };
     let sol = solve_adams(rhs, 0.0, &n0, &t, &o).unwrap();
     assert!(sol.success(), "{}", sol.message);
-    let (exact, _) = solve_exact(&op, &rates, &n0, &t);
-    let classes = n0.len();
-    let worst = (0..t.len())
-        .map(|k| {
-            let (a, e) = (sol.y_at(k), &exact[k * classes..(k + 1) * classes]);
-            let scale = rtol * e.iter().cloned().fold(0.0, f64::max) + atol;
-            a.iter()
-                .zip(e)
-                .map(|(a, e)| (a - e).abs())
-                .fold(0.0, f64::max)
-                / scale
-        })
-        .fold(0.0, f64::max);
+    let worst = error_against_exact(&sol, &op, &rates, &n0, &t, rtol, atol);
     println!("paper case: error {worst:.2} tolerances, {:?}", sol.stats);
     assert!(sol.stats.nsteps < 5000, "{} steps", sol.stats.nsteps);
     assert!(sol.stats.nfev < 9000, "{} evaluations", sol.stats.nfev);
@@ -152,4 +165,38 @@ fn dlsode_comparison_runs_never_probe_or_switch() {
     println!("triangular: {:?}", sol.stats);
     assert_eq!((sol.stats.nsteps, sol.stats.nfev), (288, 300));
     assert_eq!((sol.stats.probes, sol.stats.bounded_steps), (0, 0));
+}
+
+/// The same case with the corrector solved by the chord iteration and the exact triangular
+/// solve: about 920 steps and 980 evaluations (a setup when `h l_0` changes by 30 %), within a
+/// fraction of a tolerance of the exact solution, orders >= 3 held inside their intervals.
+#[test]
+fn paper_case_with_the_chord_iteration() {
+    let (op, rates, n0, t) = paper_case();
+    let (rtol, atol) = (1e-8, 1e-12);
+    let o = AdamsOptions {
+        rtol,
+        atol: Atol::Scalar(atol),
+        ..AdamsOptions::default()
+    };
+    let rhs = |_t: f64, n: &[f64], dndt: &mut [f64]| -> RhsResult {
+        op.apply(&rates, n, dndt);
+        Ok(())
+    };
+    let f_max = rates.iter().cloned().fold(0.0, f64::max);
+    let mut solver = BreakupSolver::new(&op, &rates);
+    let sol = solve_adams_newton(rhs, &mut solver, 0.0, &n0, &t, &o).unwrap();
+    assert!(sol.success(), "{}", sol.message);
+    let worst = error_against_exact(&sol, &op, &rates, &n0, &t, rtol, atol);
+    println!(
+        "paper case, chord: error {worst:.2} tolerances, {:?}",
+        sol.stats
+    );
+    let s = &sol.stats;
+    assert!(s.nsteps < 1200, "{} steps", s.nsteps);
+    assert!(s.nfev < 1300, "{} evaluations", s.nfev);
+    assert!(s.setups < s.nsteps / 2 && s.solves < s.nfev, "{s:?}");
+    assert_eq!(s.rho, f_max);
+    assert_eq!(s.bounded_steps + s.probes, 0);
+    assert!(worst < 5.0, "error {worst} tolerances");
 }

@@ -46,8 +46,13 @@ pub struct OdeStats {
     /// Steps that took a second corrector evaluation only to estimate the dominant eigenvalue.
     pub probes: usize,
     /// The latest estimate of the dominant eigenvalue's magnitude `|lambda|_max`, 1/time units
-    /// (0 if no step took two corrector evaluations).
+    /// (0 if no step took two corrector evaluations). With the chord iteration: the solver's
+    /// spectral radius at the last setup (0 if it gives none).
     pub rho: f64,
+    /// Setups of the linear solver (chord iteration only; else 0).
+    pub setups: usize,
+    /// Linear solves, one per corrector evaluation (chord iteration only; else 0).
+    pub solves: usize,
 }
 
 /// The solution at the requested times.

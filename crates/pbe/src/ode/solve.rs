@@ -4,6 +4,7 @@
 use super::control::{zero_weight_message, AdamsStepper, StepOutcome};
 use super::error::{evaluate, non_finite, OdeError, RhsResult};
 use super::initial_step::initial_step;
+use super::newton::LinearSolver;
 use super::norm::{set_inverse_weights, BadWeight};
 use super::options::AdamsOptions;
 use super::solution::{OdeSolution, OdeStats, Status};
@@ -20,7 +21,40 @@ use super::solution::{OdeSolution, OdeStats, Status};
 ///
 /// The method is described in [`crate::ode`].
 pub fn solve_adams<F>(
+    f: F,
+    t0: f64,
+    y0: &[f64],
+    t_out: &[f64],
+    opts: &AdamsOptions,
+) -> Result<OdeSolution, OdeError>
+where
+    F: FnMut(f64, &[f64], &mut [f64]) -> RhsResult,
+{
+    run(f, None, t0, y0, t_out, opts)
+}
+
+/// As [`solve_adams`], with the Adams-Moulton corrector solved by the chord iteration of
+/// [`super::newton`] using `solver` for the linear systems `(I - h l_0 J) d = r`: the same
+/// formulas, error control, start and output, with steps no longer bounded by the convergence of
+/// functional iteration. Errors of `solver` stop the run as [`OdeError::Rhs`]. The statistics
+/// add [`OdeStats::setups`] and [`OdeStats::solves`].
+pub fn solve_adams_newton<F>(
+    f: F,
+    solver: &mut dyn LinearSolver,
+    t0: f64,
+    y0: &[f64],
+    t_out: &[f64],
+    opts: &AdamsOptions,
+) -> Result<OdeSolution, OdeError>
+where
+    F: FnMut(f64, &[f64], &mut [f64]) -> RhsResult,
+{
+    run(f, Some(solver), t0, y0, t_out, opts)
+}
+
+fn run<F>(
     mut f: F,
+    mut solver: Option<&mut dyn LinearSolver>,
     t0: f64,
     y0: &[f64],
     t_out: &[f64],
@@ -100,7 +134,9 @@ where
                 );
                 break 'outputs;
             }
-            if let StepOutcome::Failed { status, message } = stepper.step(&mut f, t_stop)? {
+            if let StepOutcome::Failed { status, message } =
+                stepper.step(&mut f, reborrow(&mut solver), t_stop)?
+            {
                 sol.status = status;
                 sol.message = message;
                 break 'outputs;
@@ -121,7 +157,21 @@ where
         stability_limited: stepper.stiffness.stability_limited(),
         bounded_steps: stepper.stiffness.bounded_steps,
         probes: stepper.stiffness.probes,
-        rho: stepper.stiffness.latest_rho(),
+        rho: match stepper.chord.rho {
+            Some(rho) if solver.is_some() => rho,
+            _ => stepper.stiffness.latest_rho(),
+        },
+        setups: stepper.chord.setups,
+        solves: stepper.chord.solves,
     };
     Ok(sol)
+}
+
+/// A shorter-lived `Option<&mut dyn LinearSolver>` (the trait object's lifetime is shortened at
+/// the `&mut **s`, which `Option::as_deref_mut` cannot do).
+fn reborrow<'a>(solver: &'a mut Option<&mut dyn LinearSolver>) -> Option<&'a mut dyn LinearSolver> {
+    match solver {
+        Some(s) => Some(&mut **s),
+        None => None,
+    }
 }

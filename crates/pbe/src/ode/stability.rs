@@ -48,6 +48,10 @@ use super::adams::{AdamsCoefficients, MAX_ORDER};
 /// Corrector evaluations per step for which intervals are tabulated (`m = 1 ..= 3`).
 pub const MAX_EVALUATIONS: usize = 3;
 
+/// The root modulus below which a step counts as damping the stiff modes (see
+/// [`StabilityIntervals::solved_cap`]).
+pub const DAMPING: f64 = 0.9;
+
 /// Where the scan for the boundary starts and how far it goes (`|w|`).
 const SCAN_START: f64 = 1e-5;
 const SCAN_RATIO: f64 = 1.25;
@@ -55,10 +59,16 @@ const SCAN_END: f64 = 100.0;
 /// Relative width of the bracket at which the bisection stops.
 const BISECTION_TOLERANCE: f64 = 1e-6;
 
-/// `beta(q, m)` for `q = 1 ..= MAX_ORDER`, `m = 1 ..= MAX_EVALUATIONS`.
+/// `m` for the corrector solved exactly (the Newton iteration of [`super::newton`]): the
+/// Adams-Moulton formula itself, `e = (w z_0 - z_1) / (1 - w l_0)`, i.e. `S = 1 / (1 - w l_0)`.
+pub const SOLVED: usize = 0;
+
+/// `beta(q, m)` for `q = 1 ..= MAX_ORDER`, `m = SOLVED` and `m = 1 ..= MAX_EVALUATIONS`.
 #[derive(Clone, Debug)]
 pub struct StabilityIntervals {
     beta: [[f64; MAX_ORDER + 1]; MAX_EVALUATIONS + 1],
+    /// [`Self::solved_cap`] by order.
+    solved_cap: [f64; MAX_ORDER + 1],
 }
 
 impl StabilityIntervals {
@@ -68,20 +78,38 @@ impl StabilityIntervals {
         TABLE.get_or_init(|| {
             let coef = AdamsCoefficients::new();
             let mut beta = [[0.0; MAX_ORDER + 1]; MAX_EVALUATIONS + 1];
-            for (m, row) in beta.iter_mut().enumerate().skip(1) {
+            for (m, row) in beta.iter_mut().enumerate() {
                 for (q, b) in row.iter_mut().enumerate().skip(1) {
                     *b = boundary(&coef, q, m);
                 }
             }
-            StabilityIntervals { beta }
+            let mut solved_cap = beta[SOLVED];
+            for (q, cap) in solved_cap.iter_mut().enumerate().skip(1) {
+                if cap.is_infinite() {
+                    *cap = damped_boundary(&coef, q);
+                }
+            }
+            StabilityIntervals { beta, solved_cap }
         })
     }
 
-    /// `beta(q, m)`: the scheme of order `q` with `m` corrector evaluations is stable on
-    /// `y' = lambda y` for real `h lambda` in `(-beta, 0]`.
+    /// `beta(q, m)`: the scheme of order `q` with `m` corrector evaluations (or with the corrector
+    /// solved, `m = SOLVED`) is stable on `y' = lambda y` for real `h lambda` in `(-beta, 0]`;
+    /// infinite when no boundary is found up to `|h lambda| = 100` (the A-stable orders 1 and 2
+    /// with the corrector solved).
     #[inline]
     pub fn beta(&self, q: usize, m: usize) -> f64 {
         self.beta[m][q]
+    }
+
+    /// The bound on `|h lambda|` the chord iteration keeps at order `q`: `beta(q, SOLVED)` where
+    /// that is finite; for the A-stable orders, the end of the band where every root has modulus
+    /// at most [`DAMPING`]. Backward Euler damps at any step (infinite); the trapezoidal rule's
+    /// amplification `(1 + w/2) / (1 - w/2)` tends to -1, so its stiff modes, and the errors
+    /// committed in them, would persist undamped: the cap is where it reaches -0.9, `|w| = 38`.
+    #[inline]
+    pub fn solved_cap(&self, q: usize) -> f64 {
+        self.solved_cap[q]
     }
 }
 
@@ -126,11 +154,16 @@ impl CharacteristicPolynomial {
         }
     }
 
-    /// The coefficients of `det(zeta I - M(w))` for `m` evaluations, lowest power first.
+    /// The coefficients of `det(zeta I - M(w))` for `m` evaluations (`m = SOLVED`: the corrector
+    /// solved), lowest power first.
     pub(crate) fn at(&self, w: f64, m: usize) -> [f64; MAX_ORDER + 2] {
         let q = self.q;
         let x = w * self.l0;
-        let sm: f64 = (0..m).fold(0.0, |acc, _| acc * x + 1.0);
+        let sm: f64 = if m == SOLVED {
+            1.0 / (1.0 - x)
+        } else {
+            (0..m).fold(0.0, |acc, _| acc * x + 1.0)
+        };
         // In s: coefficient of s^(q+1) is 1, of s^(q-k) is -S_m (w a_k - b_k).
         let mut cs = [0.0; MAX_ORDER + 2];
         cs[q + 1] = 1.0;
@@ -181,6 +214,54 @@ pub(crate) fn roots_inside_unit_circle(p: &[f64]) -> bool {
     true
 }
 
+/// For an A-stable order with the corrector solved: the end of the band of `|w|` in which every
+/// root of the step has modulus at most [`DAMPING`] (a scan in from `SCAN_START` to the band,
+/// through it, then bisection); infinite when the band does not end by `SCAN_END` or never
+/// starts.
+fn damped_boundary(coef: &AdamsCoefficients, q: usize) -> f64 {
+    let poly = CharacteristicPolynomial::new(coef, q);
+    let damped = |x: f64| {
+        let mut p = poly.at(-x, SOLVED);
+        let mut r = 1.0;
+        for c in p[..q + 2].iter_mut() {
+            *c *= r;
+            r *= DAMPING;
+        }
+        roots_inside_unit_circle(&p[..q + 2])
+    };
+    let mut x = SCAN_START;
+    while !damped(x) {
+        x *= SCAN_RATIO;
+        if x > SCAN_END {
+            return f64::INFINITY;
+        }
+    }
+    let mut lo = x;
+    let mut hi = x;
+    while damped(hi) {
+        lo = hi;
+        hi *= SCAN_RATIO;
+        if hi > SCAN_END {
+            return f64::INFINITY;
+        }
+    }
+    bisect(lo, hi, damped)
+}
+
+/// The last point of `[lo, hi]` where `inside` holds (it holds at `lo`, not at `hi`), to a
+/// relative [`BISECTION_TOLERANCE`].
+fn bisect(mut lo: f64, mut hi: f64, inside: impl Fn(f64) -> bool) -> f64 {
+    while hi - lo > BISECTION_TOLERANCE * hi {
+        let mid = 0.5 * (lo + hi);
+        if inside(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
+}
+
 /// `beta(q, m)`: scan `|w|` geometrically to the first unstable point, then bisect.
 fn boundary(coef: &AdamsCoefficients, q: usize, m: usize) -> f64 {
     let poly = CharacteristicPolynomial::new(coef, q);
@@ -194,15 +275,7 @@ fn boundary(coef: &AdamsCoefficients, q: usize, m: usize) -> f64 {
             return f64::INFINITY;
         }
     }
-    while hi - lo > BISECTION_TOLERANCE * hi {
-        let mid = 0.5 * (lo + hi);
-        if stable(mid) {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    lo
+    bisect(lo, hi, stable)
 }
 
 #[cfg(test)]
@@ -246,6 +319,38 @@ mod tests {
         }
     }
 
+    /// With the corrector solved, orders 1 and 2 (backward Euler, the trapezoidal rule) are
+    /// A-stable and orders 3 to 6 have the Adams-Moulton real intervals 6, 3, 1.84 and 1.18
+    /// (Hairer & Wanner, "Solving ODEs II", sec. V.1, Fig. 1.1; the first two are exact).
+    #[test]
+    fn solved_corrector_has_the_adams_moulton_intervals() {
+        let table = StabilityIntervals::get();
+        let row: Vec<String> = (1..=MAX_ORDER)
+            .map(|q| format!("{:.4e}", table.beta(q, SOLVED)))
+            .collect();
+        println!("solved: {}", row.join(" "));
+        assert!(table.beta(1, SOLVED).is_infinite() && table.beta(2, SOLVED).is_infinite());
+        assert!((table.beta(3, SOLVED) - 6.0).abs() < 1e-5 * 6.0);
+        assert!((table.beta(4, SOLVED) - 3.0).abs() < 1e-5 * 3.0);
+        for (q, documented) in [(5, 1.84), (6, 1.18)] {
+            let b = table.beta(q, SOLVED);
+            assert!((b - documented).abs() < 0.01, "q = {q}: {b}");
+        }
+        assert!(table.solved_cap(1).is_infinite());
+        assert!(
+            (table.solved_cap(2) - 38.0).abs() < 1e-4 * 38.0,
+            "{}",
+            table.solved_cap(2)
+        );
+        for q in 3..=MAX_ORDER {
+            assert_eq!(table.solved_cap(q), table.beta(q, SOLVED));
+        }
+        for q in 3..=MAX_ORDER {
+            // Longer than the functional iteration's with one evaluation, by 15 to 77 times.
+            assert!(table.beta(q, SOLVED) > 15.0 * table.beta(q, 1), "q = {q}");
+        }
+    }
+
     /// The closed-form polynomial has the eigenvalues of the step matrix built column by column
     /// from the scheme's definition: its value at `zeta` equals `det(zeta I - M(w))`, computed by
     /// Gaussian elimination.
@@ -255,7 +360,7 @@ mod tests {
         for q in [1, 2, 3, 5, 8, 12] {
             let poly = CharacteristicPolynomial::new(&coef, q);
             let l = coef.l(q);
-            for m in 1..=3 {
+            for m in [SOLVED, 1, 2, 3] {
                 for w in [-0.05, -0.4, -1.3] {
                     // Column j of M(w) is the step applied to the unit vector e_j.
                     let dim = q + 1;
@@ -269,6 +374,10 @@ mod tests {
                         for _ in 0..m {
                             e = w * y - zp[1];
                             y = zp[0] + l[0] * e;
+                        }
+                        if m == SOLVED {
+                            // e = w (z_0 + l_0 e) - z_1, solved for e.
+                            e = (w * zp[0] - zp[1]) / (1.0 - w * l[0]);
                         }
                         for i in 0..dim {
                             mat[i * dim + j] = zp[i] + e * l[i];

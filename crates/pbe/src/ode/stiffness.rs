@@ -100,7 +100,7 @@ const AGREEMENT: f64 = 0.01;
 /// `|h| rho >= LIMITED_FRACTION beta(q, m)` makes a step stability-limited.
 const LIMITED_FRACTION: f64 = 0.5;
 /// In the bounded mode, a step beyond this fraction of the interval is reduced at once.
-const REDUCE_FRACTION: f64 = 0.95;
+pub(crate) const REDUCE_FRACTION: f64 = 0.95;
 /// Accepted steps over which `|h|` must not have grown for the bounded mode to be entered.
 pub const STALL_STEPS: usize = 20;
 /// Accepted steps over which the distance per evaluation of the running scheme is measured.
@@ -181,6 +181,11 @@ impl StiffnessMonitor {
     #[inline]
     pub fn beta(&self, q: usize, m: usize) -> f64 {
         self.table.beta(q, m)
+    }
+
+    /// [`StabilityIntervals::solved_cap`].
+    pub fn solved_cap(&self, q: usize) -> f64 {
+        self.table.solved_cap(q)
     }
 
     /// Whether the stepper runs the stability-bounded P(EC)^2 scheme.

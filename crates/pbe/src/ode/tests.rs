@@ -1093,3 +1093,288 @@ fn split_kernels_match_the_single_equation() {
         );
     }
 }
+
+/// The linear solves of the chord iteration for a dense `J(t, y)`: Gaussian elimination with
+/// partial pivoting of `I - gamma J` at each setup.
+struct DenseSolver<J: Fn(f64, &[f64], &mut [f64])> {
+    n: usize,
+    jacobian: J,
+    rho: Option<f64>,
+    /// The factors of `I - gamma J`, row-major, and the row permutation.
+    lu: Vec<f64>,
+    pivot: Vec<usize>,
+}
+
+impl<J: Fn(f64, &[f64], &mut [f64])> DenseSolver<J> {
+    fn new(n: usize, jacobian: J, rho: Option<f64>) -> Self {
+        DenseSolver {
+            n,
+            jacobian,
+            rho,
+            lu: vec![0.0; n * n],
+            pivot: vec![0; n],
+        }
+    }
+}
+
+impl<J: Fn(f64, &[f64], &mut [f64])> LinearSolver for DenseSolver<J> {
+    fn setup(&mut self, t: f64, y: &[f64], gamma: f64) -> RhsResult {
+        let n = self.n;
+        (self.jacobian)(t, y, &mut self.lu);
+        for (k, v) in self.lu.iter_mut().enumerate() {
+            *v = if k / n == k % n { 1.0 } else { 0.0 } - gamma * *v;
+        }
+        let a = &mut self.lu;
+        for k in 0..n {
+            let p = (k..n)
+                .max_by(|&i, &j| a[i * n + k].abs().total_cmp(&a[j * n + k].abs()))
+                .unwrap();
+            if a[p * n + k] == 0.0 {
+                return Err("singular iteration matrix".into());
+            }
+            self.pivot[k] = p;
+            for j in 0..n {
+                a.swap(k * n + j, p * n + j);
+            }
+            for i in k + 1..n {
+                let m = a[i * n + k] / a[k * n + k];
+                a[i * n + k] = m;
+                for j in k + 1..n {
+                    a[i * n + j] -= m * a[k * n + j];
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn solve(&mut self, b: &mut [f64]) -> RhsResult {
+        let (n, a) = (self.n, &self.lu);
+        for k in 0..n {
+            b.swap(k, self.pivot[k]);
+        }
+        for i in 0..n {
+            let s: f64 = (0..i).map(|j| a[i * n + j] * b[j]).sum();
+            b[i] -= s;
+        }
+        for i in (0..n).rev() {
+            let s: f64 = (i + 1..n).map(|j| a[i * n + j] * b[j]).sum();
+            b[i] = (b[i] - s) / a[i * n + i];
+        }
+        Ok(())
+    }
+
+    fn spectral_radius(&self) -> Option<f64> {
+        self.rho
+    }
+}
+
+/// A full (not triangular) stiff linear system `y' = S D S^-1 y` with eigenvalues -0.5 ..= -1000
+/// and its exact solution `S exp(D t) S^-1 y0`.
+struct Similar {
+    n: usize,
+    a: Vec<f64>,
+    s: Vec<f64>,
+    d: Vec<f64>,
+    /// `S^-1 y0`.
+    c: Vec<f64>,
+}
+
+impl Similar {
+    fn new(y0: &[f64]) -> Self {
+        let d = vec![-0.5, -1.0, -3.0, -20.0, -200.0, -1000.0];
+        let n = d.len();
+        let s: Vec<f64> = (0..n * n)
+            .map(|k| {
+                let (i, j) = (k / n, k % n);
+                if i == j {
+                    1.0
+                } else {
+                    0.4 * ((1 + i * 7 + j * 3) as f64).sin()
+                }
+            })
+            .collect();
+        // S^-1 y0 with the dense solver at gamma = -1: I - (-1)(S - I) = S.
+        let shifted: Vec<f64> = (0..n * n)
+            .map(|k| s[k] - if k / n == k % n { 1.0 } else { 0.0 })
+            .collect();
+        let mut lu = DenseSolver::new(n, |_t, _y, j: &mut [f64]| j.copy_from_slice(&shifted), None);
+        lu.setup(0.0, y0, -1.0).unwrap();
+        let mut c = y0.to_vec();
+        lu.solve(&mut c).unwrap();
+        let mut inv = vec![0.0; n * n];
+        for col in 0..n {
+            let mut e = vec![0.0; n];
+            e[col] = 1.0;
+            lu.solve(&mut e).unwrap();
+            for row in 0..n {
+                inv[row * n + col] = e[row];
+            }
+        }
+        let mut a = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                a[i * n + j] = (0..n).map(|k| s[i * n + k] * d[k] * inv[k * n + j]).sum();
+            }
+        }
+        Similar { n, a, s, d, c }
+    }
+
+    fn rhs(&self, y: &[f64], out: &mut [f64]) {
+        let n = self.n;
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = (0..n).map(|j| self.a[i * n + j] * y[j]).sum();
+        }
+    }
+
+    fn exact(&self, t: f64) -> Vec<f64> {
+        let n = self.n;
+        (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|k| self.s[i * n + k] * (self.d[k] * t).exp() * self.c[k])
+                    .sum()
+            })
+            .collect()
+    }
+}
+
+/// The dense solver really inverts `I - gamma J` on the full system.
+#[test]
+fn dense_solver_inverts_the_iteration_matrix() {
+    let sys = Similar::new(&[1.0; 6]);
+    let n = sys.n;
+    let mut solver = DenseSolver::new(n, |_t, _y, j: &mut [f64]| j.copy_from_slice(&sys.a), None);
+    for gamma in [1e-3, 0.7, 50.0] {
+        solver.setup(0.0, &[0.0; 6], gamma).unwrap();
+        let b: Vec<f64> = (0..n).map(|i| (i as f64 + 0.5).sin()).collect();
+        let mut x = b.clone();
+        solver.solve(&mut x).unwrap();
+        let mut ax = vec![0.0; n];
+        sys.rhs(&x, &mut ax);
+        let scale = 1.0 + gamma * 1000.0 * x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for i in 0..n {
+            let back = x[i] - gamma * ax[i];
+            assert!(
+                (back - b[i]).abs() < 1e-12 * scale,
+                "gamma {gamma}: {back} vs {}",
+                b[i]
+            );
+        }
+    }
+}
+
+/// With the chord iteration and a dense solve, the stiff full system is integrated to its
+/// tolerance in a small multiple of the steps its slow modes need, the global error falls with
+/// rtol, and the statistics add up: one solve per corrector evaluation, setups at most one per
+/// step. Functional iteration needs `h 1000` of order 1 throughout.
+#[test]
+fn chord_iteration_on_a_stiff_full_system() {
+    let y0 = [1.0, -0.5, 0.25, 2.0, 1.0, -1.0];
+    let sys = Similar::new(&y0);
+    let t_out = linspace(0.0, 20.0, 21);
+    let rhs = |_t: f64, y: &[f64], out: &mut [f64]| {
+        sys.rhs(y, out);
+        Ok(())
+    };
+    let rtols = [1e-4, 1e-6, 1e-8, 1e-10];
+    let mut errs = Vec::new();
+    for &rtol in &rtols {
+        let mut solver = DenseSolver::new(
+            sys.n,
+            |_t, _y, j: &mut [f64]| j.copy_from_slice(&sys.a),
+            Some(1000.0),
+        );
+        let o = opts(rtol, 1e-12);
+        let sol = solve_adams_newton(rhs, &mut solver, 0.0, &y0, &t_out, &o).unwrap();
+        let functional = solve_adams(rhs, 0.0, &y0, &t_out, &o).unwrap();
+        println!(
+            "rtol {rtol:e}: chord {:?}\n  functional {:?}",
+            sol.stats, functional.stats
+        );
+        assert!(sol.success(), "{}", sol.message);
+        let s = &sol.stats;
+        assert!(s.setups >= 1 && s.setups <= s.nsteps + s.nrejected + s.ncorrector_failures);
+        assert!(s.solves >= s.nsteps && s.solves < s.nfev);
+        assert_eq!(s.rho, 1000.0);
+        assert!(s.nsteps * 3 < functional.stats.nsteps, "{} steps", s.nsteps);
+        // In tolerances at the scale of the run (the solution decays 50 000-fold): the steps
+        // are the error test's, so the global error is the accumulated local errors, as for
+        // LSODE; the functional iteration's stability-bounded steps are far more accurate than
+        // asked.
+        let scale = rtol * 2.0 + 1e-12;
+        let err = error_in_tolerances(&sol, |t| sys.exact(t), 0.0, 1.0) / scale;
+        let err_functional = error_in_tolerances(&functional, |t| sys.exact(t), 0.0, 1.0) / scale;
+        println!("  error {err:.2} tolerances, functional {err_functional:.2}");
+        assert!(err < 20.0, "rtol {rtol:e}: {err} tolerances");
+        errs.push(error_in_tolerances(&sol, |t| sys.exact(t), 0.0, 1.0));
+    }
+    println!(
+        "chord errors {errs:?}, slope {:.3}",
+        log_slope(&rtols, &errs)
+    );
+    for k in 1..errs.len() {
+        assert!(errs[k] < errs[k - 1], "{errs:?}");
+    }
+    assert!((0.6..=1.4).contains(&log_slope(&rtols, &errs)));
+}
+
+/// Nonlinear problems with `J = df/dy` re-evaluated at each setup: the Riccati equation and the
+/// stiff `y' = -1000 (y - cos t)` against their closed forms; without a spectral radius the
+/// steps are the error test's alone.
+#[test]
+fn chord_iteration_on_nonlinear_and_stiff_scalar_problems() {
+    for rtol in [1e-5, 1e-9] {
+        let mut solver =
+            DenseSolver::new(1, |_t, y: &[f64], j: &mut [f64]| j[0] = -2.0 * y[0], None);
+        let sol = solve_adams_newton(
+            riccati,
+            &mut solver,
+            0.0,
+            &[1.0],
+            &linspace(0.0, 10.0, 21),
+            &opts(rtol, 1e-14),
+        )
+        .unwrap();
+        let err = error_in_tolerances(&sol, |t| vec![1.0 / (1.0 + t)], rtol, 1e-14);
+        println!(
+            "riccati rtol {rtol:e}: {err:.2} tolerances, {:?}",
+            sol.stats
+        );
+        assert!(sol.success() && err < 10.0, "{err}");
+        assert_eq!(sol.stats.rho, 0.0);
+
+        let mut solver = DenseSolver::new(
+            1,
+            |_t, _y: &[f64], j: &mut [f64]| j[0] = -1000.0,
+            Some(1000.0),
+        );
+        let sol = solve_adams_newton(
+            stiff,
+            &mut solver,
+            0.0,
+            &[0.0],
+            &linspace(0.0, 10.0, 11),
+            &opts(rtol, 1e-12),
+        )
+        .unwrap();
+        let err = error_in_tolerances(&sol, stiff_exact, rtol, 1e-12);
+        println!("stiff rtol {rtol:e}: {err:.2} tolerances, {:?}", sol.stats);
+        assert!(sol.success() && err < 10.0, "{err}");
+        // Functional iteration: h |lambda| of order 1 throughout.
+        let functional = solve_adams(
+            stiff,
+            0.0,
+            &[0.0],
+            &linspace(0.0, 10.0, 11),
+            &opts(rtol, 1e-12),
+        )
+        .unwrap();
+        assert!(
+            2 * sol.stats.nsteps < functional.stats.nsteps,
+            "{} steps, functional {}",
+            sol.stats.nsteps,
+            functional.stats.nsteps
+        );
+        assert!(!sol.stats.stability_limited && sol.stats.bounded_steps == 0);
+    }
+}
