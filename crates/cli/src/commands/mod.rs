@@ -316,10 +316,11 @@ fn load_case(path: Option<&Path>) -> Result<Case> {
 /// `out.csv` and `out.png`, and returns a one-line summary.
 pub fn fpt_stage(case: &Case, track: &Path, out: &Path) -> Result<String> {
     let settings = FptSettings::resolve(&case.fpt)?;
+    let fingerprint = fpt_fingerprint(case, track)?;
     let histories = store::read_stress_histories(track)?;
     let result = settings.run(&histories)?;
     let est = result.estimate(settings.estimator);
-    store::write_atomically(out, "fpt", &case.to_toml(), |f| {
+    store::write_stage_file(out, "fpt", &case.to_toml(), &fingerprint, |f| {
         store::write_fpt(
             f,
             &store::FptTable {
@@ -361,6 +362,23 @@ pub fn fpt_stage(case: &Case, track: &Path, out: &Path) -> Result<String> {
         result.thresholds.len(),
         censored
     ))
+}
+
+/// The fingerprint of everything the fpt stage reads: its case section and the tracer file
+/// (by its own stored fingerprint when it has one, else by its contents).
+pub fn fpt_fingerprint(case: &Case, track: &Path) -> Result<String> {
+    let mut f = crate::cache::Fingerprint::default();
+    f.add_toml("fpt", &case.fpt);
+    match store::stored_fingerprint(track) {
+        Some(stored) => {
+            f.add("track fingerprint", stored.as_bytes());
+        }
+        None => {
+            f.add_file(track)
+                .map_err(|e| InputError::new(format!("{e:#}")))?;
+        }
+    }
+    Ok(f.hex())
 }
 
 /// The fingerprint of everything the PBE stage reads: its case section and its input files.

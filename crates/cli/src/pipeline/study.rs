@@ -13,14 +13,14 @@ use anyhow::{Context, Result};
 
 use super::{KeyFigure, Pipeline, Summary, Verbosity};
 use crate::case::{Case, StudySection, STAGES};
-use crate::commands::{pbe_fingerprint, pbe_stage};
+use crate::commands::{fpt_fingerprint, fpt_stage, pbe_fingerprint, pbe_stage};
 use crate::error::InputError;
 use crate::stages::dem::campaign::{self, CampaignProgress};
 use crate::stages::dem::{DemAnalysis, DemSettings, RunSpec};
 use crate::stages::flow::{self as flow_stage, BarProgress, FlowSettings, RunOptions};
 use crate::stages::fpt::FptSettings;
 use crate::stages::pbe::{PbeRun, PbeSettings};
-use crate::stages::track::TrackSettings;
+use crate::stages::track::{stage as track_stage, TrackSettings};
 use crate::store::flow::FlowFile;
 use crate::{figures, store};
 
@@ -149,6 +149,37 @@ pub fn run_study(case: &Case, label: &str, out: &Path, verbosity: Verbosity) -> 
             figures::flow_cdf(&refs, &p.path("figures/fig4_stress_cdf.png"))?;
         }
     }
+    let mut fpt_files = Vec::new();
+    for (k, &n) in plan.indices.iter().enumerate() {
+        let track_file = format!("track-{}.h5", tag(n));
+        if plan.runs("track") {
+            let flow_file = flow_files.get(k).cloned();
+            track_for_index(&mut p, case, n, flow_file.as_deref(), &track_file)?;
+        }
+        if plan.runs("fpt") {
+            fpt_files.push((n, fpt_for_index(&mut p, case, n, &track_file)?));
+        }
+    }
+    if !fpt_files.is_empty() {
+        let tables: Vec<(f64, Vec<f64>, Vec<f64>)> = fpt_files
+            .iter()
+            .map(|(n, f)| {
+                let (s, fr) = store::read_frequency_table(&p.path(f))?;
+                Ok((*n, s, fr))
+            })
+            .collect::<Result<_>>()?;
+        let curves: Vec<figures::FrequencyCurve> = tables
+            .iter()
+            .map(|(n, s, fr)| figures::FrequencyCurve {
+                label: format!("n = {n}"),
+                stress: s,
+                frequency: fr,
+                low: fr,
+                high: fr,
+            })
+            .collect();
+        figures::fpt_figure(&curves, &p.path("figures/fig10_frequency.png"))?;
+    }
     let mut pbe_case = case.clone();
     if plan.runs("dem") {
         if let Some(analysis) = dem(&mut p, case)? {
@@ -230,6 +261,93 @@ fn flow_for_index(p: &mut Pipeline, case: &Case, n: f64) -> Result<String> {
             }
             Ok(Vec::new())
         },
+    )?;
+    Ok(file)
+}
+
+/// The tracking stage for one power-law index: through the stored flow file when the flow stage
+/// ran, else beside the flow solver (in-process).
+fn track_for_index(
+    p: &mut Pipeline,
+    case: &Case,
+    n: f64,
+    flow_file: Option<&str>,
+    track_file: &str,
+) -> Result<()> {
+    let case_n = case_for_index(case, n);
+    let flow_path = flow_file.map(|f| p.path(f));
+    let fingerprint = track_stage::fingerprint(&case_n, flow_path.as_deref())?;
+    let name = format!("track {}", tag(n));
+    p.stage(
+        &name,
+        &fingerprint,
+        &[track_file],
+        |p| {
+            let bar = p.progress_bar(&name, 0);
+            let outcome =
+                track_stage::run_stage(&case_n, flow_path.as_deref(), &p.path(track_file), &bar);
+            bar.finish_and_clear();
+            let outcome = outcome?;
+            let mut figures = vec![KeyFigure::new(
+                format!("track/n={n}/seconds"),
+                outcome.seconds,
+                "s",
+            )];
+            if let Some(h) = &outcome.histories {
+                figures.push(KeyFigure::new(
+                    format!("track/n={n}/tracers"),
+                    h.tracers as f64,
+                    "",
+                ));
+                figures.push(KeyFigure::new(
+                    format!("track/n={n}/records"),
+                    h.samples() as f64,
+                    "",
+                ));
+                figures.push(KeyFigure::new(
+                    format!("track/n={n}/put_backs"),
+                    h.put_backs() as f64,
+                    "",
+                ));
+                figures.push(KeyFigure::new(
+                    format!("track/n={n}/seconds_per_record"),
+                    outcome.seconds / h.samples().max(1) as f64,
+                    "s",
+                ));
+            }
+            Ok(figures)
+        },
+        |_| Ok(Vec::new()),
+    )
+}
+
+/// The breakup-frequency stage for one power-law index; returns its file.
+fn fpt_for_index(p: &mut Pipeline, case: &Case, n: f64, track_file: &str) -> Result<String> {
+    let file = format!("fpt-{}.h5", tag(n));
+    let track_path = p.path(track_file);
+    let fingerprint = fpt_fingerprint(case, &track_path)?;
+    p.stage(
+        &format!("fpt {}", tag(n)),
+        &fingerprint,
+        &[&file],
+        |p| {
+            let summary = fpt_stage(case, &track_path, &p.path(&file))?;
+            p.log(&format!("fpt {}: {summary}", tag(n)));
+            let (sigma, freq) = store::read_frequency_table(&p.path(&file))?;
+            let mut figures = Vec::new();
+            // The frequency at a few critical stresses across the table (Fig. 10 bottom).
+            for s in [1e4, 1e5, 1e6] {
+                if let Some(k) = sigma.iter().position(|&x| x >= s) {
+                    figures.push(KeyFigure::new(
+                        format!("fpt/n={n}/frequency_at_{:e}_Pa", sigma[k]),
+                        freq[k],
+                        "1/s",
+                    ));
+                }
+            }
+            Ok(figures)
+        },
+        |_| Ok(Vec::new()),
     )?;
     Ok(file)
 }
