@@ -10,6 +10,10 @@
 //! The machine may be shared: besides wall-clock seconds the table gives the process CPU
 //! seconds per step (all threads) and the load average, and the per-phase wall-clock split
 //! (assembly and gradients, symbolic analysis, numeric factorisation, triangular solves).
+//!
+//! Environment: `VERBOSE=1` prints every iteration's relative change; `ANDERSON` and `RR`
+//! override `anderson_depth` and `refactor_ratio`; `LU=1` factorises with the exact LU instead
+//! of the symmetric `LDL^T`.
 
 use std::time::Instant;
 
