@@ -44,10 +44,15 @@ pub struct FlowParams {
     /// interface (OpenFOAM's "limited" schemes play the same role). Default 1 (45 degrees).
     pub non_orthogonal_limit: f64,
     /// The LU factors are renewed when the relative change shrinks by less than this factor per
-    /// iteration (default 0.95), or earlier when a new factorisation is expected to save time (a
-    /// cost model from the measured factorisation and iteration times); 0 refactorises every
-    /// iteration (plain Picard).
+    /// iteration (default 0.95), or earlier when a new factorisation is expected to save time
+    /// (see [`FlowParams::factor_cost`]); 0 refactorises every iteration (plain Picard).
     pub refactor_ratio: f64,
+    /// Cost of a numeric factorisation in units of one iteration with the current factors, for
+    /// the refactorisation decision (default 10, measured: at 20k cells a symmetric LDL^T
+    /// factorisation takes ~0.57 s, an iteration ~0.05 s). A fixed model rather than measured
+    /// wall-clock times, so that the iteration path, hence every number, is the same from run to
+    /// run and whatever the machine's load.
+    pub factor_cost: f64,
     /// The factorisation that preconditions the linear solves (default
     /// [`Factorisation::SymmetricLdlt`]).
     pub factorisation: Factorisation,
@@ -67,6 +72,7 @@ impl Default for FlowParams {
             stabilisation: 1.0,
             non_orthogonal_limit: 1.0,
             refactor_ratio: 0.95,
+            factor_cost: 10.0,
             factorisation: Factorisation::SymmetricLdlt,
         }
     }
@@ -108,6 +114,12 @@ impl FlowParams {
             return Err(FlowError::invalid(
                 "refactor_ratio",
                 format!("must lie in [0, 1], got {}", self.refactor_ratio),
+            ));
+        }
+        if !(self.factor_cost >= 0.0 && self.factor_cost.is_finite()) {
+            return Err(FlowError::invalid(
+                "factor_cost",
+                format!("must be finite and >= 0, got {}", self.factor_cost),
             ));
         }
         if !(self.non_orthogonal_limit >= 0.0 && self.non_orthogonal_limit.is_finite()) {

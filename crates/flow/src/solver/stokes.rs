@@ -216,7 +216,6 @@ pub fn solve_pose(
     let mut want_factor = false;
     let mut rates: Vec<f64> = Vec::new();
     let mut source: Vec<Point> = Vec::new();
-    let mut iteration_seconds = 0.0;
     // Starting from rest, every shear rate is zero and the viscosity would sit at its upper bound
     // everywhere; the pressure of that first solve then poisons the deferred terms of the next.
     // A uniform viscosity at a typical shear rate is a far better first guess. Without moving
@@ -345,9 +344,6 @@ pub fn solve_pose(
             converged = true;
             break;
         }
-        if !refactor {
-            iteration_seconds = t0.elapsed().as_secs_f64();
-        }
         if since_factor >= 2 {
             rates.push(change / prev_change);
             if rates.len() == 2 {
@@ -355,7 +351,7 @@ pub fn solve_pose(
             }
         }
         want_factor = params.refactor_ratio == 0.0
-            || refactor_pays(&rates, change, params, iteration_seconds, solver);
+            || refactor_pays(&rates, change, params, solver);
         if want_factor {
             rates.clear();
         }
@@ -408,16 +404,11 @@ pub fn solve_pose(
 }
 
 /// Whether renewing the factors now saves time. With `rho` the recent contraction per iteration
-/// (geometric mean of the last three), the remaining iterations are `ln(tol / change) / ln(rho)`
-/// at `t_iter` each; fresh factors cost `t_factor` and then contract at the rate measured after
-/// the last factorisation. Stagnation (`rho >= params.refactor_ratio`) always refactorises.
-fn refactor_pays(
-    rates: &[f64],
-    change: f64,
-    params: &FlowParams,
-    t_iter: f64,
-    solver: &DirectSolver,
-) -> bool {
+/// (geometric mean of the last three), the remaining iterations are `ln(tol / change) / ln(rho)`;
+/// fresh factors cost `params.factor_cost` iterations and then contract at the rate measured
+/// after the last factorisation. Stagnation (`rho >= params.refactor_ratio`) always
+/// refactorises. Only iteration counts enter, never clock times, so the path is reproducible.
+fn refactor_pays(rates: &[f64], change: f64, params: &FlowParams, solver: &DirectSolver) -> bool {
     if rates.len() < 2 {
         return false;
     }
@@ -431,7 +422,7 @@ fn refactor_pays(
     let fresh = solver.fresh_rate.unwrap_or(0.5).clamp(1e-3, 0.9);
     let now = decades / rho.ln();
     let then = decades / fresh.ln();
-    t_iter * now > solver.factor_seconds + t_iter * then
+    now > params.factor_cost + then
 }
 
 /// Makes the continuity rows of the last assembled system `A x = b` hold to round-off (`x`
