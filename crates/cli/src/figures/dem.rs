@@ -84,7 +84,8 @@ struct Series {
     fit: Option<PowerLawFit>,
 }
 
-/// The range of positive values, widened by `pad` on each side (log axes).
+/// The range of positive values, widened by the factor `pad` on each side and out to whole
+/// decades (log axes).
 fn log_range(values: impl Iterator<Item = f64>, pad: f64, fallback: (f64, f64)) -> (f64, f64) {
     let (lo, hi) = values
         .filter(|v| *v > 0.0 && v.is_finite())
@@ -92,8 +93,12 @@ fn log_range(values: impl Iterator<Item = f64>, pad: f64, fallback: (f64, f64)) 
     if lo > hi {
         return fallback;
     }
-    let hi = if hi > lo { hi } else { lo * 2.0 };
-    (lo / pad, hi * pad)
+    // Whole decades: a log axis gets its tick labels at powers of ten only.
+    let (lo, hi) = (lo / pad, hi * pad);
+    (
+        10f64.powf(lo.log10().floor()),
+        10f64.powf(hi.log10().ceil().max(lo.log10().floor() + 1.0)),
+    )
 }
 
 fn log_log(series: &[Series], title: &str, y_desc: &str, target: &Path) -> Result<()> {
@@ -139,6 +144,8 @@ fn log_log(series: &[Series], title: &str, y_desc: &str, target: &Path) -> Resul
                         let x = x_lo * (x_hi / x_lo).powf(k as f64 / 50.0);
                         (x, fit.eval(x))
                     })
+                    // Outside the y range plotters would draw it along the frame.
+                    .filter(|&(_, y)| y >= y_lo && y <= y_hi)
                     .collect();
                 let drawn = chart.draw_series(LineSeries::new(line, color.stroke_width(2)))?;
                 if s.points.is_empty() {
