@@ -56,6 +56,8 @@ fn dem_step_seconds(x: &[[f64; 3]], parallelism: Parallelism, steps: usize) -> R
 fn grand_resistance(x: &[[f64; 3]]) -> Result<Vec<f64>> {
     let params = HydroParams {
         min_gap: DemParams::default().contact.min_approach / DemParams::default().contact.radius,
+        // The generator's contacts sit at zero gap to rounding (a few 1e-16 radii either side).
+        overlap_tolerance: 1e-9,
         ..HydroParams::default()
     };
     let mut g = GrandResistance::new(x.len(), params)?;
@@ -102,6 +104,12 @@ pub(super) fn bench(quick: bool) -> Result<Report> {
     let mut rows = Vec::new();
     let mut matrices = Vec::new();
     let mut faer_rows = Vec::new();
+    // Warm-up: the lubrication table is built once per process on first use.
+    dem_step_seconds(
+        &generate(6, AggregateParams::default())?.positions,
+        Parallelism::Sequential,
+        2,
+    )?;
     for &n in SIZES.iter().filter(|&&n| n <= max_n) {
         let agg = generate(n, AggregateParams::default())?;
         let x = &agg.positions;
@@ -210,7 +218,14 @@ pub(super) fn bench(quick: bool) -> Result<Report> {
     }
     Ok(Report {
         stage: "sd".into(),
-        machine: super::machine(),
+        // A shared machine inflates every time: say how loaded it was.
+        machine: format!(
+            "{}, load average {}",
+            super::machine(),
+            std::fs::read_to_string("/proc/loadavg")
+                .map(|l| l.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+                .unwrap_or_else(|_| "unknown".into())
+        ),
         rows,
     })
 }
