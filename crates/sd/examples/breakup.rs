@@ -1,13 +1,14 @@
 //! One shear ramp on a generated agglomerate: critical stress, fragments, time per step.
 //!
 //! ```text
-//! cargo run --release -p dispmix-sd --example breakup -- [N] [stress_rate Pa/s] [seed] [orientation]
-//! RAYON_NUM_THREADS=2 cargo run --release -p dispmix-sd --example breakup -- 384 1e6 0 0 rayon
+//! cargo run --release -p dispmix-sd --example breakup -- [N] [stress_rate Pa/s] [seed] [orientation] [seq|rayon] [max_time s]
+//! RAYON_NUM_THREADS=2 cargo run --release -p dispmix-sd --example breakup -- 384 1e6 0 0 rayon 0.01
 //! ```
 //!
 //! N defaults to 48, the stress rate to the ramp's default (1e6 Pa/s), seed and orientation to
 //! 0; a fifth argument `rayon` runs the hydrodynamics on the rayon pool (size it with
-//! `RAYON_NUM_THREADS`). Prints the critical stress, the fragment sizes after the first breakup
+//! `RAYON_NUM_THREADS`); a sixth caps the simulated time (s; default the ramp's 1 s), e.g. to
+//! time a few hundred steps. Prints the critical stress, the fragment sizes after the first breakup
 //! and at the end, the restructuring counts, and the wall time per step (a shared machine
 //! inflates it: note the load, `uptime`).
 
@@ -27,6 +28,9 @@ fn main() {
     }
     let seed: u64 = arg(2).map_or(0, |s| s.parse().expect("seed: an integer"));
     let orientation: usize = arg(3).map_or(0, |s| s.parse().expect("orientation: 0, 1 or 2"));
+    if let Some(t) = arg(5) {
+        ramp.max_time = t.parse().expect("max_time: a number (s)");
+    }
     let mut params = DemParams::default();
     if arg(4) == Some("rayon") {
         params.parallelism = Parallelism::Rayon;

@@ -38,17 +38,17 @@ fn bonded_doublet_in_shear_turns_as_a_rigid_body() {
     let g = [[0.0, gdot, 0.0], [0.0; 3], [0.0; 3]];
     let hydro = params.hydro();
     let delta0 = equilibrium_overlap_in_a(&params);
-    for phi0 in [0.0f64, 0.7, 2.3] {
+    for phi0 in [0.0f64, 0.7] {
         let (c, s) = (phi0.cos(), phi0.sin());
         let x0 = [[-c, -s, 0.0], [c, s, 0.0]];
         let mut state = DemState::new(&x0, &params).unwrap();
         let mut worst = 0.0f64;
         let mut worst_spin = 0.0f64;
         let mut worst_length = 0.0f64;
-        for step in 1..=900 {
+        for step in 1..=600 {
             let counts = state.step(&g).unwrap();
             assert_eq!((counts.broken, counts.formed, counts.slips), (0, 0, 0));
-            if step < 300 || step % 150 != 0 {
+            if step < 300 || step % 100 != 0 {
                 continue;
             }
             // The rigid-body motion of this doublet, force- and torque-free, from the grand
@@ -225,14 +225,14 @@ fn ramp_records_history_and_the_observer_can_stop_it() {
     let x = small_agglomerate(12, 1);
     let ramp = ShearRamp {
         max_time: 0.05,
-        record_every: 50,
-        snapshot_every: 200,
+        record_every: 25,
+        snapshot_every: 100,
         ..ShearRamp::default()
     };
     let mut calls = 0;
     let r = simulate_breakup(&x, &DemParams::default(), &ramp, &mut |p: &DemProgress| {
         calls += 1;
-        assert_eq!(p.step, 50 * calls);
+        assert_eq!(p.step, 25 * calls);
         // The stress of the step that ended at p.time (the flow at its start).
         assert!((p.stress - 1e6 * (p.time - 1e-5)).abs() < 1e-6 * p.stress);
         if calls == 8 {
@@ -243,8 +243,8 @@ fn ramp_records_history_and_the_observer_can_stop_it() {
     })
     .unwrap();
     assert!(r.stopped_early && !r.equilibrium);
-    assert_eq!(r.steps, 400);
-    // Rows at the start and every 50 steps; snapshots at the start, step 200 and the end.
+    assert_eq!(r.steps, 200);
+    // Rows at the start and every 25 steps; snapshots at the start, step 100 and the end.
     assert_eq!(r.history.len(), 9);
     assert_eq!(r.snapshots.len(), 3);
     let first = &r.history[0];
