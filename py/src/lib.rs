@@ -5,6 +5,7 @@
 
 use std::cell::RefCell;
 
+mod flow;
 mod sd;
 mod track;
 
@@ -476,5 +477,8 @@ fn _dispmix(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(track::breakup_frequency, m)?)?;
     m.add_function(wrap_pyfunction!(default_case_toml, m)?)?;
     m.add_function(wrap_pyfunction!(run_study, m)?)?;
+    m.add_class::<flow::PyFlowResult>()?;
+    m.add_function(wrap_pyfunction!(flow::flow_solve, m)?)?;
+    m.add_function(wrap_pyfunction!(flow::couette_exact, m)?)?;
     Ok(())
 }

@@ -1,6 +1,6 @@
 """dispmix: how filler agglomerates break up while a polymer is compounded in an internal mixer.
 
-Available now: ``dispmix.pbe`` (fragmentation population balance), ``dispmix.ode`` (the
+Available now: ``dispmix.flow`` (the power-law flow solver), ``dispmix.pbe`` (fragmentation population balance), ``dispmix.ode`` (the
 Adams-Moulton integrator it uses) and ``dispmix.track`` (Shepard interpolation, first-passage-time
 breakup frequencies); the flow, tracer and DEM stages follow.
 
@@ -16,7 +16,7 @@ from ._dispmix import (
     default_case_toml,
     run_cli,
 )
-from . import ode, pbe, sd, track
+from . import flow, ode, pbe, sd, track
 
 __all__ = [
     "DispmixError",
@@ -24,6 +24,7 @@ __all__ = [
     "InvalidArgumentError",
     "__version__",
     "default_case_toml",
+    "flow",
     "ode",
     "pbe",
     "run",

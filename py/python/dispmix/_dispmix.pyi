@@ -1,6 +1,6 @@
 """Type stubs of the compiled extension ``dispmix._dispmix``."""
 
-from typing import Callable, List, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -199,3 +199,63 @@ def generate_agglomerate(
     n: int, *, df: float = 2.3, kf: Optional[float] = None, seed: int = 0
 ) -> Tuple[NDArray[np.float64], NDArray[np.uint64]]:
     """Cluster-cluster aggregation: (positions (n, 3) in units of a, bonds (n - 1, 2))."""
+
+class FlowResult:
+    """The flow of a case: mesh, fields of the last step, per-step diagnostics."""
+
+    case_json: str
+    """The resolved case as JSON (``.case`` gives it as a dict)."""
+    case: Dict[str, Any]
+    """The resolved case as a dict (every default filled in)."""
+    cell_centres: NDArray[np.float64]
+    """Cell centroids at the last step's pose, m, shape (n, 2)."""
+    cell_areas: NDArray[np.float64]
+    """Cell areas, m^2."""
+    cell_zone: NDArray[np.uint64]
+    """Zone of each cell (0 the stator)."""
+    vertices: NDArray[np.float64]
+    """Vertex positions at the last step's pose, m, shape (v, 2)."""
+    cell_offsets: NDArray[np.uint64]
+    """Cell c has the vertices ``cell_vertices[cell_offsets[c]:cell_offsets[c+1]]``."""
+    cell_vertices: NDArray[np.uint64]
+    """Concatenated counter-clockwise vertex indices."""
+    velocity: NDArray[np.float64]
+    """Cell velocity, m/s, shape (n, 2)."""
+    pressure: NDArray[np.float64]
+    """Cell pressure, Pa."""
+    viscosity: NDArray[np.float64]
+    """Cell viscosity, Pa s."""
+    shear_rate: NDArray[np.float64]
+    """Cell shear rate, 1/s."""
+    stress: NDArray[np.float64]
+    """Cell shear stress mu * gdot, Pa."""
+    mixing_index: NDArray[np.float64]
+    """Cell mixing index lambda (0 rotation, 0.5 shear, 1 elongation)."""
+    mean_mixing_index: float
+    """Area-weighted mean mixing index of the last step."""
+    node_positions: NDArray[np.float64]
+    """Tracking node positions at the last step's pose, m, shape (m, 2)."""
+    node_values: NDArray[np.float64]
+    """``u, v, du/dx, du/dy, dv/dx, dv/dy, mu`` at the tracking nodes, shape (m, 7)."""
+    times: List[float]
+    """Time of each solved step, s."""
+    mean_mixing_index_per_step: List[float]
+    """Area-weighted mean mixing index per step."""
+    iterations: List[int]
+    """Picard iterations per step."""
+    mass_imbalance: List[float]
+    """Discrete mass imbalance per step (round-off level)."""
+    patch_torque: List[Tuple[str, float]]
+    """Torque of the fluid on each patch at the last step, N m/m."""
+
+def flow_solve(
+    case_json: Optional[str] = None,
+    case_path: Optional[str] = None,
+    overrides_json: Optional[str] = None,
+) -> FlowResult:
+    """Solve a case's flow; see ``dispmix.flow.solve``."""
+
+def couette_exact(
+    r: ArrayLike, *, r_inner: float, r_outer: float, omega: float, n: float, k: float
+) -> Tuple[NDArray[np.float64], float]:
+    """Exact power-law Couette flow; see ``dispmix.flow.couette_exact``."""
