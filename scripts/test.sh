@@ -12,6 +12,8 @@ cargo test --quiet
 # unoptimised: they are ignored in debug builds and run here in release.
 echo "== cargo test --release (flow convergence orders)"
 cargo test --release --quiet -p dispmix-flow
+echo "== cargo test --release (flow stage resume on the mixer)"
+cargo test --release --quiet -p dispmix-cli --test flow
 
 echo "== build and install the wheel"
 python -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps .

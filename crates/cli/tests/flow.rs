@@ -321,3 +321,42 @@ fn flow_cdf_draws_several_files() {
         .collect();
     assert!(d[0] < d[1], "{d:?}");
 }
+
+/// The transient restart on a flow with history: a coarse mixer with a thin fluid (inertia
+/// matters at dt = 0.01 s), killed after two stored levels and resumed, against the
+/// uninterrupted run. Release only (the mixer's sparse LU is too slow unoptimised).
+#[test]
+#[cfg_attr(debug_assertions, ignore)]
+fn transient_mixer_resume_equals_an_uninterrupted_run() {
+    let toml = "[flow]\ngeometry = \"mixer\"\nmode = \"transient\"\npower_law_index = 1.0\n\
+                consistency = 10.0\nsteps = 6\nstore_every = 2\ndt = 0.01\ntolerance = 1e-10\n\
+                [flow.mixer]\nresolution = 0.1\n";
+    let case = Case::from_toml(toml, "test").unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let whole = dir.path().join("whole.h5");
+    run_case(&case, &whole, false, None).unwrap();
+    let part = dir.path().join("part.h5");
+    assert!(run_case(&case, &part, false, Some(2)).is_err());
+    assert_eq!(run_case(&case, &part, true, None).unwrap(), 2);
+    let (a, b) = (
+        FlowFile::open(&whole).unwrap(),
+        FlowFile::open(&part).unwrap(),
+    );
+    let ua = a.cell_field(2, "u").unwrap();
+    let ub = b.cell_field(2, "u").unwrap();
+    let scale = ua.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let diff = ua
+        .iter()
+        .zip(&ub)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    // The flow does change between the stored levels (so the history matters)...
+    let u0 = a.cell_field(1, "u").unwrap();
+    let change = ua
+        .iter()
+        .zip(&u0)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    println!("resume difference {diff:e}, change between levels {change:e}, scale {scale:e}");
+    assert!(change > 1e-3 * scale, "{change:e}");
+    // ... and the resumed run reproduces it to the solver tolerance.
+    assert!(diff <= 1e-7 * scale, "{diff:e} of {scale:e}");
+}
