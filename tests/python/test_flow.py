@@ -11,17 +11,17 @@ OMEGA = 30 * 2 * math.pi / 60  # 30 rpm
 
 
 def couette(n, refine=1):
-    """A Couette case at `refine` times the base cell counts (8 + 8 radial, 48/60 around)."""
+    """A Couette case at `refine` times the default cell counts (8 + 8 radial, 96/120 around)."""
     return {
         "flow": {
             "geometry": "couette",
             "power_law_index": n,
             "steps": 1,
             "couette": {
-                "n_radial_rotor": 4 * refine,
-                "n_radial_stator": 4 * refine,
-                "n_theta_rotor": 48 * refine,
-                "n_theta_stator": 60 * refine,
+                "n_radial_rotor": 8 * refine,
+                "n_radial_stator": 8 * refine,
+                "n_theta_rotor": 96 * refine,
+                "n_theta_stator": 120 * refine,
             },
         }
     }
@@ -39,8 +39,10 @@ def couette_error(n, refine):
     # Radial velocity vanishes in the exact flow.
     u_r = (x * r.velocity[:, 0] + y * r.velocity[:, 1]) / radius
     inner = dict(r.patch_torque)["inner_wall"]
+    area = r.cell_areas
+    l2 = np.sqrt(np.sum(area * (u_theta - exact) ** 2) / np.sum(area))
     return (
-        np.max(np.abs(u_theta - exact)) / u_wall,
+        l2 / u_wall,
         np.max(np.abs(u_r)) / u_wall,
         abs(abs(inner) / torque - 1.0),
         r,
@@ -53,7 +55,7 @@ def test_solved_couette_matches_the_exact_solution_at_second_order(n):
     e2, r2, t2, _ = couette_error(n, 2)
     order = math.log2(e1 / e2)
     print(f"n = {n}: velocity error {e1:.3e} -> {e2:.3e} (order {order:.2f}), torque {t1:.2e} -> {t2:.2e}")
-    assert order > 1.7, order
+    assert order > 1.8, order
     assert e2 < 1e-2 and r2 < 1e-2
     assert t2 < t1
     assert res.cell_centres.shape == (len(res.pressure), 2)
@@ -114,3 +116,32 @@ def test_cli_flow_file_opens_in_h5py_and_its_xdmf_references_exist(tmp_path):
         assert f["steps/000001/stress"].attrs["units"] == "Pa"
         cdf = f["distributions/stress_cdf"][...]
         assert np.all(np.diff(cdf) >= 0) and cdf[-1] == pytest.approx(1.0)
+
+
+def test_xdmf_opens_in_vtks_xdmf_reader(tmp_path):
+    """VTK's XDMF reader (the one ParaView wraps) reads every step with its cell fields."""
+    h5py = pytest.importorskip("h5py")
+    xdmf2 = pytest.importorskip("vtkmodules.vtkIOXdmf2")
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    from vtkmodules.vtkCommonExecutionModel import vtkStreamingDemandDrivenPipeline
+
+    case = tmp_path / "c.toml"
+    case.write_text(
+        '[flow]\ngeometry = "couette"\nsteps = 3\nsingle_precision = true\n'
+        "[flow.couette]\nn_radial_rotor = 3\nn_radial_stator = 3\nn_theta_rotor = 24\nn_theta_stator = 30\n"
+    )
+    out = tmp_path / "f.h5"
+    assert dispmix.run_cli(["flow", str(case), "--out", str(out), "-q"]) == 0
+    reader = xdmf2.vtkXdmfReader()
+    reader.SetFileName(str(tmp_path / "f.xdmf"))
+    reader.UpdateInformation()
+    times = reader.GetOutputInformation(0).Get(vtkStreamingDemandDrivenPipeline.TIME_STEPS())
+    np.testing.assert_allclose(times, [0.0, 1e-3, 2e-3])
+    reader.UpdateTimeStep(times[-1])
+    grid = reader.GetOutputDataObject(0)
+    assert grid.GetNumberOfCells() == 162
+    with h5py.File(out) as f:
+        for name in ["u", "p", "stress", "lambda"]:
+            np.testing.assert_array_equal(
+                vtk_to_numpy(grid.GetCellData().GetArray(name)), f[f"steps/000002/{name}"][...]
+            )
