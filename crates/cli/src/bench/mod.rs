@@ -3,8 +3,8 @@
 
 mod flow;
 mod pbe;
-mod sd;
-mod track;
+pub(crate) mod sd;
+pub(crate) mod track;
 
 use anyhow::Result;
 use serde::Serialize;

@@ -197,7 +197,7 @@ fn synthetic(p: [f64; 2], t: f64) -> [f64; 7] {
 }
 
 /// Median time of one tracking step (push + advance) of 1900 tracers on the mixer's nodes.
-fn tracking_step(quick: bool) -> Result<Row> {
+pub(crate) fn tracking_step(quick: bool) -> Result<Row> {
     let resolution = if quick { 1.0 } else { 3.0 };
     let geometry = MixerGeometry {
         resolution,

@@ -48,6 +48,10 @@ enum Command {
         /// minutes on a laptop) or `paper` (default with one: the paper's scale).
         #[arg(long, value_enum)]
         preset: Option<Preset>,
+        /// Compute nothing: print what the run would cost on this machine and split across
+        /// cluster nodes, from short calibration runs of each stage.
+        #[arg(long)]
+        dry_run: bool,
     },
     /// The flow stage: power-law flow in the mixer (or Couette, channel) on a sliding mesh.
     Flow {
@@ -202,7 +206,12 @@ fn run_command(cli: Cli) -> Result<()> {
         (false, false) => Verbosity::Normal,
     };
     match cli.command {
-        Command::Run { case, out, preset } => {
+        Command::Run {
+            case,
+            out,
+            preset,
+            dry_run,
+        } => {
             let preset = preset.unwrap_or(if case.is_some() {
                 Preset::Paper
             } else {
@@ -213,6 +222,14 @@ fn run_command(cli: Cli) -> Result<()> {
                 None => format!("built-in {} preset", preset.name()),
             };
             let case = Case::load_with_preset(case.as_deref(), preset)?;
+            if dry_run {
+                let plan = crate::pipeline::StudyPlan::resolve(&case.study)?;
+                let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+                println!("dispmix run --dry-run: {label}; calibrating each stage here...");
+                let costs = crate::pipeline::estimate::estimate(&case, &plan.stages, &plan.indices)?;
+                print!("{}", crate::pipeline::estimate::render(&costs, cores));
+                return Ok(());
+            }
             run_study(&case, &label, &out, verbosity).map(|_| ())
         }
         Command::Pbe { case, out, figure } => {

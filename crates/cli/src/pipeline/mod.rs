@@ -362,5 +362,6 @@ impl Pipeline {
     }
 }
 
+pub mod estimate;
 mod study;
-pub use study::run_study;
+pub use study::{run_study, StudyPlan};

@@ -1,0 +1,294 @@
+//! `dispmix run --dry-run`: what a case would cost on this machine, and split across cluster
+//! nodes, from short calibration runs of each stage's kernel here and now.
+//!
+//! # The model
+//!
+//! - **flow**: a warm quasi-steady position is timed on the quick mesh (~20k cells) and on the
+//!   ~45k one; the cost per position grows as `cells^e` with `e` fitted from the two (the
+//!   documented growth is ~1.17, see `docs/flow-performance.md`), extrapolated to the case's
+//!   mesh, times the stored positions, per power-law index, plus a cold first position (3 warm
+//!   ones, measured ratio at 20k cells).
+//! - **track**: one tracking step of the case's tracers is timed on the mixer's nodes at the
+//!   case's resolution (synthetic values), scaled linearly with the number of tracers, times the
+//!   records (periods x revolution / dt).
+//! - **dem**: the time per DEM step is measured at N = 12, 24 and 48 on one core and extrapolated
+//!   with the fitted power of N; each run's steps are those to the critical stress the case's
+//!   `[pbe.rates]` law predicts (`sigma = Fr0 (A_H/a^3) (Rg/a)^q`), plus the hold, capped by
+//!   `max_time`. Runs are independent: one per core.
+//! - **fpt, pbe**: seconds at most; timed directly for the PBE.
+//!
+//! Split over `k` nodes like this one (2 cores each): the flow and tracking of each power-law
+//! index are independent tasks (one node each; within a node both cores work on one task), and
+//! the DEM runs are spread over all cores (`dispmix dem campaign --shard`); stages run one after
+//! the other, the DEM at the same time as the flow. Largest task first on the least-loaded node.
+
+use std::time::Instant;
+
+use anyhow::Result;
+
+use crate::bench;
+use crate::case::Case;
+use crate::stages::dem::DemSettings;
+use crate::stages::flow::{FlowSettings, Geometry};
+use crate::stages::pbe::PbeSettings;
+
+/// One stage of the estimate.
+#[derive(Clone, Debug)]
+pub struct StageCost {
+    /// Stage name.
+    pub stage: String,
+    /// Independent tasks and the cost of each on one node, s.
+    pub tasks: Vec<f64>,
+    /// Cores a task uses (tasks per node = cores per node / this).
+    pub cores_per_task: usize,
+    /// How the figure was obtained.
+    pub basis: String,
+}
+
+impl StageCost {
+    /// Wall time on `nodes` nodes of `cores` cores: longest-task-first list scheduling.
+    pub fn makespan(&self, nodes: usize, cores: usize) -> f64 {
+        let slots = (nodes * (cores / self.cores_per_task).max(1)).max(1);
+        let mut tasks = self.tasks.clone();
+        tasks.sort_by(|a, b| b.total_cmp(a));
+        let mut load = vec![0.0f64; slots];
+        for t in tasks {
+            let (i, _) = load
+                .iter()
+                .enumerate()
+                .min_by(|a, b| a.1.total_cmp(b.1))
+                .expect("at least one slot");
+            load[i] += t;
+        }
+        load.into_iter().fold(0.0, f64::max)
+    }
+}
+
+fn flow_cells(geometry: &Geometry) -> Result<usize> {
+    Ok(geometry.mesh()?.n_cells())
+}
+
+/// Seconds of one warm quasi-steady position (and of the cold first one) on `geometry`.
+fn time_positions(settings: &FlowSettings, geometry: &Geometry) -> Result<(f64, f64, usize)> {
+    let mesh = geometry.mesh()?;
+    let cells = mesh.n_cells();
+    let mut solver = flow::solver::QuasiSteadySolver::new(mesh, settings.params.clone())?;
+    let t0 = Instant::now();
+    solver.solve_at_time(0.0, &flow::NoProgress)?;
+    let cold = t0.elapsed().as_secs_f64();
+    let t1 = Instant::now();
+    solver.solve_at_time(settings.dt, &flow::NoProgress)?;
+    let warm = t1.elapsed().as_secs_f64();
+    Ok((warm, cold, cells))
+}
+
+fn flow_cost(case: &Case, indices: &[f64]) -> Result<StageCost> {
+    let settings = FlowSettings::resolve(&case.flow)?;
+    let Geometry::Mixer(target) = &settings.geometry else {
+        anyhow::bail!("--dry-run estimates the mixer geometry only");
+    };
+    let quick = |resolution: f64| Geometry::Mixer(flow::geometry::MixerGeometry {
+        resolution,
+        ..target.clone()
+    });
+    let (w1, c1, n1) = time_positions(&settings, &quick(1.0))?;
+    let (w2, _, n2) = time_positions(&settings, &quick(1.5))?;
+    let exponent = ((w2 / w1).ln() / (n2 as f64 / n1 as f64).ln()).clamp(0.8, 2.0);
+    let cells = flow_cells(&settings.geometry)?;
+    let scale = (cells as f64 / n1 as f64).powf(exponent);
+    let positions = settings.stored_steps().len();
+    let per_index = scale * (w1 * positions.saturating_sub(1) as f64 + c1);
+    Ok(StageCost {
+        stage: "flow".into(),
+        tasks: vec![per_index; indices.len()],
+        cores_per_task: 2,
+        basis: format!(
+            "{positions} positions x {} n on {cells} cells; measured {:.2} s per warm position at \
+             {n1} cells, {:.2} s at {n2} (cells^{exponent:.2}), cold first {:.2} s",
+            indices.len(),
+            w1,
+            w2,
+            c1
+        ),
+    })
+}
+
+fn track_cost(case: &Case, indices: &[f64]) -> Result<StageCost> {
+    let settings = FlowSettings::resolve(&case.flow)?;
+    let resolution = match &settings.geometry {
+        Geometry::Mixer(m) => m.resolution,
+        _ => anyhow::bail!("--dry-run estimates the mixer geometry only"),
+    };
+    let row = bench::track::tracking_step(resolution <= 1.5)?;
+    let per_step = row.seconds * case.track.tracers as f64 / 1900.0;
+    let revolution = 60.0 / case.flow.mixer.rotor_speed_rpm;
+    let dt = if case.track.dt > 0.0 {
+        case.track.dt
+    } else {
+        settings.dt
+    };
+    let records = (case.track.periods * revolution / dt).round();
+    Ok(StageCost {
+        stage: "track".into(),
+        tasks: vec![per_step * records; indices.len()],
+        cores_per_task: 2,
+        basis: format!(
+            "{records} records x {} n of {} tracers; measured {:.1} ms per step ({})",
+            indices.len(),
+            case.track.tracers,
+            1e3 * row.seconds,
+            row.case
+        ),
+    })
+}
+
+fn dem_cost(case: &Case) -> Result<StageCost> {
+    let settings = DemSettings::resolve(&case.dem)?;
+    let mut samples = Vec::new();
+    // The first run builds the tables of the resistance functions: a warm-up, not timed.
+    for (k, n) in [12usize, 12, 24, 48].into_iter().enumerate() {
+        let agg = sd::aggregate::generate(
+            n,
+            sd::aggregate::AggregateParams {
+                seed: 1,
+                ..settings.aggregate
+            },
+        )?;
+        let s = bench::sd::dem_step_seconds(&agg.positions, sd::Parallelism::Sequential, 60)?;
+        if k > 0 {
+            samples.push((n as f64, s));
+        }
+    }
+    let (x0, y0) = samples[0];
+    let (x2, y2) = samples[2];
+    let power = ((y2 / y0).ln() / (x2 / x0).ln()).clamp(1.0, 3.0);
+    let step = |n: usize| y2 * (n as f64 / x2).powf(power);
+    let law = &case.pbe.rates;
+    let a = settings.params.contact.radius;
+    let ramp = &settings.ramp;
+    let dt = settings.params.dt;
+    let mut tasks = Vec::new();
+    for spec in settings.runs() {
+        let rg = (spec.n as f64 / law.kf).powf(1.0 / law.df);
+        let sigma = law.fr_prefactor * spec.hamaker / a.powi(3) * rg.powf(law.exponent);
+        let ramp_time = if ramp.stress_rate > 0.0 {
+            ((sigma - ramp.initial_stress) / ramp.stress_rate).max(0.0)
+        } else {
+            0.0
+        };
+        let time = (ramp_time + (ramp.hold_steps_stable + ramp.confirm_steps) as f64 * dt)
+            .min(ramp.max_time);
+        tasks.push(step(spec.n) * time / dt);
+    }
+    Ok(StageCost {
+        stage: "dem".into(),
+        basis: format!(
+            "{} runs; measured {:.2} / {:.2} / {:.2} ms per step at N = 12 / 24 / 48 on one core \
+             (N^{power:.2}); steps to the critical stress of the [pbe.rates] law plus the hold",
+            tasks.len(),
+            1e3 * samples[0].1,
+            1e3 * samples[1].1,
+            1e3 * samples[2].1
+        ),
+        tasks,
+        cores_per_task: 1,
+    })
+}
+
+fn pbe_cost(case: &Case) -> Result<StageCost> {
+    let settings = PbeSettings::resolve(&case.pbe)?;
+    let t0 = Instant::now();
+    settings.run()?;
+    Ok(StageCost {
+        stage: "pbe".into(),
+        tasks: vec![t0.elapsed().as_secs_f64()],
+        cores_per_task: 2,
+        basis: "timed: the whole stage".into(),
+    })
+}
+
+/// Calibrates and estimates every stage `case` runs (`stages`, `indices` from `[study]`).
+pub fn estimate(case: &Case, stages: &[&str], indices: &[f64]) -> Result<Vec<StageCost>> {
+    let mut out = Vec::new();
+    if stages.contains(&"flow") {
+        out.push(flow_cost(case, indices)?);
+    }
+    if stages.contains(&"track") {
+        out.push(track_cost(case, indices)?);
+    }
+    if stages.contains(&"dem") {
+        out.push(dem_cost(case)?);
+    }
+    if stages.contains(&"pbe") {
+        out.push(pbe_cost(case)?);
+    }
+    Ok(out)
+}
+
+fn human(seconds: f64) -> String {
+    if seconds < 120.0 {
+        format!("{seconds:.1} s")
+    } else if seconds < 7200.0 {
+        format!("{:.1} min", seconds / 60.0)
+    } else if seconds < 2.0 * 86400.0 {
+        format!("{:.1} h", seconds / 3600.0)
+    } else {
+        format!("{:.1} d", seconds / 86400.0)
+    }
+}
+
+/// The estimate as text: per stage on this machine, and the whole on 1 ... 64 nodes.
+pub fn render(costs: &[StageCost], cores: usize) -> String {
+    let mut out = format!("{:<6} {:>8} {:>12}  basis\n", "stage", "tasks", "this machine");
+    let mut total = 0.0;
+    for c in costs {
+        let t = c.makespan(1, cores);
+        total += t;
+        out.push_str(&format!(
+            "{:<6} {:>8} {:>12}  {}\n",
+            c.stage,
+            c.tasks.len(),
+            human(t),
+            c.basis
+        ));
+    }
+    out.push_str(&format!("total on this machine ({cores} cores): {}\n", human(total)));
+    out.push_str("split across nodes like this one:\n");
+    for nodes in [1usize, 2, 4, 8, 16, 32, 64] {
+        // The DEM needs no flow: it runs beside the flow and tracking.
+        let get = |s: &str| {
+            costs
+                .iter()
+                .find(|c| c.stage == s)
+                .map_or(0.0, |c| c.makespan(nodes, cores))
+        };
+        let flow_track = get("flow") + get("track");
+        let wall = flow_track.max(get("dem")) + get("pbe");
+        out.push_str(&format!("  {nodes:>3} nodes: {}\n", human(wall)));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn makespan_spreads_tasks_over_slots() {
+        let c = StageCost {
+            stage: "dem".into(),
+            tasks: vec![4.0, 3.0, 3.0, 2.0],
+            cores_per_task: 1,
+            basis: String::new(),
+        };
+        assert_eq!(c.makespan(1, 1), 12.0);
+        assert_eq!(c.makespan(1, 2), 6.0);
+        assert_eq!(c.makespan(2, 2), 4.0);
+        assert_eq!(c.makespan(100, 2), 4.0);
+        let whole = StageCost {
+            cores_per_task: 2,
+            ..c
+        };
+        assert_eq!(whole.makespan(1, 2), 12.0);
+    }
+}
