@@ -92,6 +92,33 @@ pub(crate) fn machine() -> String {
     )
 }
 
+/// CPU time of the whole process (every thread, user + system) so far, s.
+pub(crate) fn process_cpu_seconds() -> f64 {
+    // SAFETY: getrusage only writes the struct it is given.
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    if unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut usage) } != 0 {
+        return f64::NAN;
+    }
+    let seconds = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
+    seconds(usage.ru_utime) + seconds(usage.ru_stime)
+}
+
+/// [`median_seconds`] and the mean CPU time per call (all threads), s.
+pub(crate) fn median_and_cpu_seconds<T>(
+    min_repeats: usize,
+    budget: f64,
+    mut f: impl FnMut() -> T,
+) -> (f64, f64, T) {
+    let mut calls = 0usize;
+    let cpu0 = process_cpu_seconds();
+    let (wall, last) = median_seconds(min_repeats, budget, || {
+        calls += 1;
+        f()
+    });
+    let cpu = (process_cpu_seconds() - cpu0) / calls as f64;
+    (wall, cpu, last)
+}
+
 /// Median wall time of `f` over at least `min_repeats` calls and about `budget` seconds.
 pub(crate) fn median_seconds<T>(
     min_repeats: usize,

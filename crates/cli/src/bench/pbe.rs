@@ -1,6 +1,8 @@
 //! PBE benchmarks: the paper case (P = 100, monodisperse, A_H = 9.66e-20 J, to the asymptote) with
-//! our Adams-Moulton and exact solvers beside scipy's LSODA and VODE-Adams on the same equations and
-//! tolerances; and P = 100 000 classes with the ternary kernel.
+//! our Adams-Moulton solvers (corrector by chord iteration, the default, and by functional
+//! iteration) and the exact one beside scipy's LSODA and VODE-Adams on the same equations and
+//! tolerances; and P = 100 000 classes with the ternary kernel. Wall times are medians; CPU times
+//! (all threads) are means per run, given because the machine may be shared.
 
 use std::io::Write;
 use std::process::{Command, Stdio};
@@ -8,7 +10,7 @@ use std::process::{Command, Stdio};
 use anyhow::{Context, Result};
 use pbe::{Method, PbeProblem};
 
-use super::{median_seconds, Report, Row};
+use super::{median_and_cpu_seconds, Report, Row};
 use crate::case::Case;
 use crate::stages::pbe::PbeSettings;
 
@@ -38,7 +40,8 @@ pub(super) fn bench(quick: bool) -> Result<Report> {
     };
     let (rtol, atol) = (case.pbe.rtol, case.pbe.atol);
     let label = format!("paper P=100, t_end={:.2e} s", t[t.len() - 1]);
-    let (t_exact, exact) = median_seconds(3, budget, || pbe::solve(&problem, &t, &Method::Exact));
+    let (t_exact, cpu_exact, exact) =
+        median_and_cpu_seconds(3, budget, || pbe::solve(&problem, &t, &Method::Exact));
     let exact = exact?;
     let exact_final = exact.at(exact.t.len() - 1).to_vec();
     let adams_method = Method::Adams {
@@ -47,25 +50,40 @@ pub(super) fn bench(quick: bool) -> Result<Report> {
         max_order: 12,
         max_steps: 5_000_000,
     };
-    let (t_adams, adams) = median_seconds(5, budget, || pbe::solve(&problem, &t, &adams_method));
-    let adams = adams?;
-    let adams_err = error_in_tolerances(adams.at(adams.t.len() - 1), &exact_final, rtol, atol);
-    let mut adams_row = Row {
-        case: label.clone(),
-        solver: "dispmix adams".into(),
-        seconds: t_adams,
-        nfev: Some(adams.info.nfev),
-        nsteps: Some(adams.info.nsteps),
-        error_in_tolerances: Some(adams_err),
-        note: format!(
-            "rtol {rtol:e}, atol {atol:e}; target <= 5 ms{}",
-            if adams.info.stability_limited {
-                "; stability-limited"
-            } else {
-                ""
-            }
-        ),
+    let functional_method = Method::AdamsFunctional {
+        rtol,
+        atol,
+        max_order: 12,
+        max_steps: 5_000_000,
     };
+    let adams_row = |method: &Method, repeats: usize| -> Result<(Row, f64)> {
+        let (wall, cpu, sol) =
+            median_and_cpu_seconds(repeats, budget, || pbe::solve(&problem, &t, method));
+        let sol = sol?;
+        let err = error_in_tolerances(sol.at(sol.t.len() - 1), &exact_final, rtol, atol);
+        let row = Row {
+            case: label.clone(),
+            solver: format!("dispmix {}", method.name()),
+            seconds: wall,
+            nfev: Some(sol.info.nfev),
+            nsteps: Some(sol.info.nsteps),
+            error_in_tolerances: Some(err),
+            note: format!(
+                "cpu {:.4} ms; rtol {rtol:e}, atol {atol:e}{}",
+                cpu * 1e3,
+                if sol.info.stability_limited {
+                    "; stability-limited"
+                } else {
+                    ""
+                }
+            ),
+        };
+        Ok((row, wall))
+    };
+    let (mut newton_row, t_adams) = adams_row(&adams_method, 5)?;
+    newton_row.note = format!("chord iteration; {}; target <= 5 ms", newton_row.note);
+    let (mut functional_row, t_functional) = adams_row(&functional_method, 5)?;
+    functional_row.note = format!("functional iteration; {}", functional_row.note);
     let exact_row = Row {
         case: label.clone(),
         solver: "dispmix exact".into(),
@@ -74,19 +92,23 @@ pub(super) fn bench(quick: bool) -> Result<Report> {
         nsteps: Some(exact.info.nsteps),
         error_in_tolerances: Some(0.0),
         note: format!(
-            "uniformization; mass error {:.1e}",
+            "cpu {:.4} ms; uniformization; mass error {:.1e}",
+            cpu_exact * 1e3,
             exact.info.max_mass_error
         ),
     };
 
     let mut speedups = Vec::new();
+    let mut functional_speedups = Vec::new();
     match scipy_reference(&problem, &t, rtol, atol, if quick { 1 } else { 3 }) {
         Ok(reference) => {
             for (name, key) in [("scipy LSODA", "lsoda"), ("scipy vode adams", "vode_adams")] {
                 let r = &reference[key];
                 let seconds = r["seconds"].as_f64().unwrap_or(f64::NAN);
+                let cpu = r["cpu_seconds"].as_f64().unwrap_or(f64::NAN);
                 let y: Vec<f64> = serde_json::from_value(r["y_final"].clone())?;
                 speedups.push(format!("{:.0}x vs {name}", seconds / t_adams));
+                functional_speedups.push(format!("{:.0}x vs {name}", seconds / t_functional));
                 rows.push(Row {
                     case: label.clone(),
                     solver: name.into(),
@@ -95,7 +117,8 @@ pub(super) fn bench(quick: bool) -> Result<Report> {
                     nsteps: None,
                     error_in_tolerances: Some(error_in_tolerances(&y, &exact_final, rtol, atol)),
                     note: format!(
-                        "scipy {}, sparse RHS",
+                        "cpu {:.4} ms; scipy {}, sparse RHS",
+                        cpu * 1e3,
                         reference["scipy"].as_str().unwrap_or("?")
                     ),
                 });
@@ -112,10 +135,16 @@ pub(super) fn bench(quick: bool) -> Result<Report> {
         }),
     }
     if !speedups.is_empty() {
-        adams_row.note = format!("{}; {}", adams_row.note, speedups.join(", "));
+        newton_row.note = format!("{}; {}", newton_row.note, speedups.join(", "));
+        functional_row.note = format!(
+            "{}; {}",
+            functional_row.note,
+            functional_speedups.join(", ")
+        );
     }
     rows.insert(0, exact_row);
-    rows.insert(0, adams_row);
+    rows.insert(0, functional_row);
+    rows.insert(0, newton_row);
 
     // P = 100 000 with the ternary kernel and the default law for the rates.
     let mut big = case.clone();
@@ -131,22 +160,29 @@ pub(super) fn bench(quick: bool) -> Result<Report> {
         rates,
         kernel: settings.kernel.clone(),
     };
-    let (seconds, sol) = median_seconds(3, budget, || pbe::solve(&problem, &t, &adams_method));
-    let sol = sol?;
-    rows.push(Row {
-        case: format!("P=100000 ternary, t_end={BIG_T_END:.0} s"),
-        solver: "dispmix adams".into(),
-        seconds,
-        nfev: Some(sol.info.nfev),
-        nsteps: Some(sol.info.nsteps),
-        error_in_tolerances: None,
-        note: format!(
-            "target < 1 s; mean size {:.1} -> {:.2}; mass error {:.1e}",
-            sol.moments[0].mean_size,
-            sol.moments[sol.moments.len() - 1].mean_size,
-            sol.info.max_mass_error
-        ),
-    });
+    for (method, note) in [
+        (&adams_method, "chord iteration; target < 1 s"),
+        (&functional_method, "functional iteration"),
+    ] {
+        let (seconds, cpu, sol) =
+            median_and_cpu_seconds(3, budget, || pbe::solve(&problem, &t, method));
+        let sol = sol?;
+        rows.push(Row {
+            case: format!("P=100000 ternary, t_end={BIG_T_END:.0} s"),
+            solver: format!("dispmix {}", method.name()),
+            seconds,
+            nfev: Some(sol.info.nfev),
+            nsteps: Some(sol.info.nsteps),
+            error_in_tolerances: None,
+            note: format!(
+                "{note}; cpu {:.1} ms; mean size {:.1} -> {:.2}; mass error {:.1e}",
+                cpu * 1e3,
+                sol.moments[0].mean_size,
+                sol.moments[sol.moments.len() - 1].mean_size,
+                sol.info.max_mass_error
+            ),
+        });
+    }
 
     Ok(Report {
         stage: "pbe".into(),

@@ -1,7 +1,8 @@
 """Reference timings for `dispmix bench pbe`: scipy's LSODA and VODE (Adams) on the same equations.
 
 Reads a JSON problem on standard input (n0, rates, the nonzero kernel entries, t_eval, rtol, atol,
-repeat) and prints a JSON report. The right-hand side is a sparse matrix-vector product, the
+repeat) and prints a JSON report (median wall time and mean CPU time per run). The right-hand
+side is a sparse matrix-vector product, the
 fastest way to state eqs. 12-13 in scipy, so the comparison is with scipy at its best.
 """
 
@@ -52,12 +53,19 @@ def main():
     report = {"scipy": scipy.__version__, "numpy": np.__version__}
     for name, solver in (("lsoda", lsoda), ("vode_adams", vode_adams)):
         times = []
+        cpu_start = time.process_time()
         for _ in range(repeat):
             calls[0] = 0
             start = time.perf_counter()
             y = solver()
             times.append(time.perf_counter() - start)
-        report[name] = {"seconds": sorted(times)[len(times) // 2], "nfev": calls[0], "y_final": y.tolist()}
+        cpu = (time.process_time() - cpu_start) / repeat
+        report[name] = {
+            "seconds": sorted(times)[len(times) // 2],
+            "cpu_seconds": cpu,
+            "nfev": calls[0],
+            "y_final": y.tolist(),
+        }
     json.dump(report, sys.stdout)
 
 

@@ -313,42 +313,58 @@ impl Nordsieck {
         F: FnMut(f64, &[f64], &mut [f64]) -> RhsResult,
     {
         let n = self.n;
+        let h = self.h;
+        let l0 = self.coef.l(self.q)[0];
         let (z0, rest) = self.z.split_at(n);
         let z1 = &rest[..n];
-        let h = self.h;
-        let d = &mut self.dcor;
         if m == 0 {
             evaluate(f, self.t, z0, &mut self.fv)?;
-            for ((d, &fv), &z1) in d.iter_mut().zip(&self.fv).zip(z1) {
+            for ((d, &fv), &z1) in self.dcor.iter_mut().zip(&self.fv).zip(z1) {
                 *d = h * fv - z1;
             }
         } else {
+            if m == 1 {
+                // The first iteration left y^(1) unformed (most steps stop there).
+                for ((y, &z0), &e) in self.y.iter_mut().zip(z0).zip(&self.acor) {
+                    *y = z0 + l0 * e;
+                }
+            }
             evaluate(f, self.t, &self.y, &mut self.fv)?;
-            for (((d, &fv), &z1), &a) in d.iter_mut().zip(&self.fv).zip(z1).zip(&self.acor) {
+            for (((d, &fv), &z1), &a) in self.dcor.iter_mut().zip(&self.fv).zip(z1).zip(&self.acor)
+            {
                 *d = h * fv - z1 - a;
             }
         }
         solver
-            .solve(d)
+            .solve(&mut self.dcor)
             .map_err(|source| OdeError::Rhs { t: self.t, source })?;
-        let l0 = self.coef.l(self.q)[0];
-        let (mut dd, mut ee) = ([0.0; 4], [0.0; 4]);
-        let lanes = |k: usize| k % 4;
-        for (i, ((a, y), (&di, &w))) in self
+        let rms = |s: f64| (s / n as f64).sqrt();
+        if m == 0 {
+            // e^(1) = d: take the buffer instead of copying it.
+            std::mem::swap(&mut self.acor, &mut self.dcor);
+            let del = rms(weighted_sum_of_squares(&self.acor, &self.inv_w));
+            return Ok(Correction {
+                del,
+                norm: del,
+                dot: f64::NAN,
+            });
+        }
+        let (mut dd, mut ee) = (0.0, 0.0);
+        for ((((a, y), &d), &w), &z0) in self
             .acor
             .iter_mut()
             .zip(self.y.iter_mut())
-            .zip(d.iter().zip(&self.inv_w))
-            .enumerate()
+            .zip(&self.dcor)
+            .zip(&self.inv_w)
+            .zip(z0)
         {
-            let e = if m == 0 { di } else { *a + di };
+            let e = *a + d;
             *a = e;
-            *y = z0[i] + l0 * e;
-            let (dw, ew) = (di * w, e * w);
-            dd[lanes(i)] += dw * dw;
-            ee[lanes(i)] += ew * ew;
+            *y = z0 + l0 * e;
+            let (dw, ew) = (d * w, e * w);
+            dd += dw * dw;
+            ee += ew * ew;
         }
-        let rms = |a: [f64; 4]| (((a[0] + a[1]) + (a[2] + a[3])) / n as f64).sqrt();
         Ok(Correction {
             del: rms(dd),
             norm: rms(ee),
@@ -466,6 +482,23 @@ impl Nordsieck {
     pub(crate) fn top_column(&self) -> &[f64] {
         self.column(self.q)
     }
+}
+
+/// `sum_i (v_i w_i)^2` in four lanes (which vectorize; the order of the additions is fixed).
+fn weighted_sum_of_squares(v: &[f64], w: &[f64]) -> f64 {
+    let mut lanes = [0.0; 4];
+    let (vc, wc) = (v.chunks_exact(4), w.chunks_exact(4));
+    let (vr, wr) = (vc.remainder(), wc.remainder());
+    for (v4, w4) in vc.zip(wc) {
+        for k in 0..4 {
+            let x = v4[k] * w4[k];
+            lanes[k] += x * x;
+        }
+    }
+    for (k, (&v, &w)) in vr.iter().zip(wr).enumerate() {
+        lanes[k] += (v * w) * (v * w);
+    }
+    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3])
 }
 
 /// What one corrector iteration measured, in the weighted RMS norm of [`super::norm`].
