@@ -9,6 +9,13 @@
 //!
 //! [`solve_adams`] returns `y` at requested times; [`Nordsieck`] is the fixed-step, fixed-order
 //! kernel underneath (the same predictor and corrector code), usable on its own.
+//! [`solve_adams_newton`] runs the same formulas, start, error control and output with the
+//! corrector solved by a chord (simplified Newton) iteration on a caller-supplied
+//! [`LinearSolver`] for `I - h l_0 J` (LSODE's `METH = 1`, `MITER != 0`; [`newton`]): steps are
+//! then no longer bounded by the convergence of functional iteration, and with a spectral radius
+//! each order's step is capped by the real stability interval of the Adams-Moulton formula
+//! itself ([`stability::StabilityIntervals::solved_cap`]). Everything below describes the
+//! functional iteration unless it says otherwise.
 //!
 //! # Method
 //!
