@@ -69,12 +69,17 @@ fn assert_identical(a: &Path, b: &Path, what: &str) {
     let (a, b) = (datasets(a), datasets(b));
     let names = |v: &[(String, Vec<f64>)]| v.iter().map(|d| d.0.clone()).collect::<Vec<_>>();
     assert_eq!(names(&a), names(&b), "{what}: different datasets");
-    assert!(a.iter().any(|d| d.0.starts_with("dem.h5")), "{what}: no DEM results");
-    assert!(a.iter().any(|d| d.0.starts_with("pbe.h5")), "{what}: no PBE results");
+    assert!(
+        a.iter().any(|d| d.0.starts_with("dem.h5")),
+        "{what}: no DEM results"
+    );
+    assert!(
+        a.iter().any(|d| d.0.starts_with("pbe.h5")),
+        "{what}: no PBE results"
+    );
     for ((name, x), (_, y)) in a.iter().zip(&b) {
         let same = x.len() == y.len()
-            && x
-                .iter()
+            && x.iter()
                 .zip(y)
                 .all(|(p, q)| p.to_bits() == q.to_bits() || (p.is_nan() && q.is_nan()));
         assert!(same, "{what}: {name} differs");
@@ -94,7 +99,16 @@ fn killed_mid_stage_and_rerun_equals_an_uninterrupted_run() {
     let started = Instant::now();
     let killed = loop {
         let done = std::fs::read_dir(&runs)
-            .map(|r| r.filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "h5")).count())
+            .map(|r| {
+                r.filter(|e| {
+                    e.as_ref()
+                        .unwrap()
+                        .path()
+                        .extension()
+                        .is_some_and(|x| x == "h5")
+                })
+                .count()
+            })
             .unwrap_or(0);
         if done >= 2 {
             child.kill().unwrap(); // SIGKILL
@@ -106,10 +120,16 @@ fn killed_mid_stage_and_rerun_equals_an_uninterrupted_run() {
         }
         std::thread::sleep(Duration::from_millis(5));
     };
-    assert!(killed, "the run ended before it could be killed mid-campaign");
+    assert!(
+        killed,
+        "the run ended before it could be killed mid-campaign"
+    );
     assert!(!d.join("killed/pbe.h5").exists(), "killed before the PBE");
     let log = std::fs::read_to_string(d.join("killed/dispmix.log")).unwrap();
-    assert!(log.contains("dem: started") && !log.contains("dem: finished"), "{log}");
+    assert!(
+        log.contains("dem: started") && !log.contains("dem: finished"),
+        "{log}"
+    );
 
     let rerun = run(d, "killed", 2);
     finish(rerun);

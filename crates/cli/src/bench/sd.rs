@@ -36,7 +36,11 @@ fn row(case: String, solver: &str, seconds: f64, nsteps: Option<usize>, note: St
 
 /// Wall time per DEM step of a ramp too gentle to break anything, over `steps` steps (the far
 /// field refreshed every `far_field_refresh` = 10 steps, as in a campaign run).
-pub(crate) fn dem_step_seconds(x: &[[f64; 3]], parallelism: Parallelism, steps: usize) -> Result<f64> {
+pub(crate) fn dem_step_seconds(
+    x: &[[f64; 3]],
+    parallelism: Parallelism,
+    steps: usize,
+) -> Result<f64> {
     let params = DemParams {
         parallelism,
         ..DemParams::default()

@@ -226,7 +226,8 @@ fn run_command(cli: Cli) -> Result<()> {
                 let plan = crate::pipeline::StudyPlan::resolve(&case.study)?;
                 let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
                 println!("dispmix run --dry-run: {label}; calibrating each stage here...");
-                let costs = crate::pipeline::estimate::estimate(&case, &plan.stages, &plan.indices)?;
+                let costs =
+                    crate::pipeline::estimate::estimate(&case, &plan.stages, &plan.indices)?;
                 print!("{}", crate::pipeline::estimate::render(&costs, cores));
                 return Ok(());
             }

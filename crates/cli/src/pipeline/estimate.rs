@@ -87,10 +87,12 @@ fn flow_cost(case: &Case, indices: &[f64]) -> Result<StageCost> {
     let Geometry::Mixer(target) = &settings.geometry else {
         anyhow::bail!("--dry-run estimates the mixer geometry only");
     };
-    let quick = |resolution: f64| Geometry::Mixer(flow::geometry::MixerGeometry {
-        resolution,
-        ..target.clone()
-    });
+    let quick = |resolution: f64| {
+        Geometry::Mixer(flow::geometry::MixerGeometry {
+            resolution,
+            ..target.clone()
+        })
+    };
     let (w1, c1, n1) = time_positions(&settings, &quick(1.0))?;
     let (w2, _, n2) = time_positions(&settings, &quick(1.5))?;
     let exponent = ((w2 / w1).ln() / (n2 as f64 / n1 as f64).ln()).clamp(0.8, 2.0);
@@ -239,7 +241,10 @@ fn human(seconds: f64) -> String {
 
 /// The estimate as text: per stage on this machine, and the whole on 1 ... 64 nodes.
 pub fn render(costs: &[StageCost], cores: usize) -> String {
-    let mut out = format!("{:<6} {:>8} {:>12}  basis\n", "stage", "tasks", "this machine");
+    let mut out = format!(
+        "{:<6} {:>8} {:>12}  basis\n",
+        "stage", "tasks", "this machine"
+    );
     let mut total = 0.0;
     for c in costs {
         let t = c.makespan(1, cores);
@@ -252,7 +257,10 @@ pub fn render(costs: &[StageCost], cores: usize) -> String {
             c.basis
         ));
     }
-    out.push_str(&format!("total on this machine ({cores} cores): {}\n", human(total)));
+    out.push_str(&format!(
+        "total on this machine ({cores} cores): {}\n",
+        human(total)
+    ));
     out.push_str("split across nodes like this one:\n");
     for nodes in [1usize, 2, 4, 8, 16, 32, 64] {
         // The DEM needs no flow: it runs beside the flow and tracking.

@@ -339,7 +339,7 @@ fn fpt_for_index(p: &mut Pipeline, case: &Case, n: f64, track_file: &str) -> Res
             for s in [1e4, 1e5, 1e6] {
                 if let Some(k) = sigma.iter().position(|&x| x >= s) {
                     figures.push(KeyFigure::new(
-                        format!("fpt/n={n}/frequency_at_{:e}_Pa", sigma[k]),
+                        format!("fpt/n={n}/frequency_at_{:.3e}_Pa", sigma[k]),
                         freq[k],
                         "1/s",
                     ));
@@ -367,7 +367,12 @@ fn dem(p: &mut Pipeline, case: &Case) -> Result<Option<DemAnalysis>> {
     let settings = DemSettings::resolve(&case.dem)?;
     let fingerprint = campaign::campaign_fingerprint(&case.dem);
     let file = "dem.h5";
-    let figs = figures::dem_figure_paths(&p.path(file));
+    let figs = [
+        "figures/fig7_critical_stress.png",
+        "figures/fig8_fr_collapse.png",
+        "figures/fig9_fragments.png",
+    ]
+    .map(|f| p.path(f));
     let fig_names: Vec<String> = figs
         .iter()
         .map(|f| format!("{}", f.strip_prefix(p.dir()).unwrap_or(f).display()))

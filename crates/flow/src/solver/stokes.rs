@@ -350,8 +350,7 @@ pub fn solve_pose(
                 solver.fresh_rate = Some((rates[0] * rates[1]).sqrt());
             }
         }
-        want_factor = params.refactor_ratio == 0.0
-            || refactor_pays(&rates, change, params, solver);
+        want_factor = params.refactor_ratio == 0.0 || refactor_pays(&rates, change, params, solver);
         if want_factor {
             rates.clear();
         }
