@@ -59,8 +59,39 @@ def test_dask_local_cluster_equals_the_serial_campaign(tmp_path):
     assert_same(runs_table(serial), runs_table(merged))
 
 
+FLOW = {
+    "flow": {
+        "geometry": "couette",
+        "power_law_index": 0.5,
+        "steps": 6,
+        "dt": 0.05,
+        "tolerance": 1e-10,
+        "couette": {"n_radial_rotor": 3, "n_radial_stator": 3, "n_theta_rotor": 24, "n_theta_stator": 30},
+    }
+}
+
+
+def test_flow_positions_on_dask_equal_the_serial_flow(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    serial = dispmix.scale.run_sharded("flow", FLOW, tmp_path / "serial", shards=1)
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster, distributed.Client(cluster) as client:
+        merged = dispmix.scale.run_sharded(
+            "flow", FLOW, tmp_path / "dask", executor=client.get_executor(), shards=3
+        )
+    with h5py.File(serial, "r") as a, h5py.File(merged, "r") as b:
+        assert len(a["steps/time"]) == 6
+        np.testing.assert_array_equal(a["steps/time"][...], b["steps/time"][...])
+        for name in a["steps"]:
+            if not name.isdigit():
+                continue
+            u, v = a[f"steps/{name}/u"][...], b[f"steps/{name}/u"][...]
+            np.testing.assert_allclose(v, u, rtol=0, atol=1e-7 * abs(u).max())
+
+
 def test_bad_arguments_name_the_field(tmp_path):
     with pytest.raises(dispmix.InvalidArgumentError, match="stage"):
-        dispmix.scale.run_sharded("flow", CASE, tmp_path)
+        dispmix.scale.run_sharded("pbe", CASE, tmp_path)
     with pytest.raises(dispmix.InvalidArgumentError, match="shards"):
         dispmix.scale.run_sharded("dem", CASE, tmp_path, shards=0)

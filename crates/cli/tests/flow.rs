@@ -157,6 +157,7 @@ fn run_case(case: &Case, out: &Path, resume: bool, stop: Option<usize>) -> anyho
         RunOptions {
             resume,
             stop_after: stop,
+            shard: None,
         },
         &NoProgress,
         &bar,
@@ -359,4 +360,67 @@ fn transient_mixer_resume_equals_an_uninterrupted_run() {
     assert!(change > 1e-3 * scale, "{change:e}");
     // ... and the resumed run reproduces it to the solver tolerance.
     assert!(diff <= 1e-7 * scale, "{diff:e} of {scale:e}");
+}
+
+/// Shards of the quasi-steady positions, solved apart (as on several machines sharing the
+/// folder), then assembled with --resume, give the serial file: the same positions and times, the
+/// fields to the Picard tolerance (a shard starts its block from rest).
+#[test]
+fn flow_shards_assemble_into_the_serial_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    write_case(
+        d,
+        &couette_toml("mode = \"quasi-steady\"\nsteps = 6\ntolerance = 1e-10\ndt = 0.05"),
+    );
+    let ok = |out: Output| {
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    ok(dispmix(&["flow", "case.toml", "--out", "serial.h5"], d));
+    let text = ok(dispmix(
+        &["flow", "case.toml", "--out", "sharded.h5", "--shard", "1/3"],
+        d,
+    ));
+    assert!(text.contains("2 positions"), "{text}");
+    assert!(!d.join("sharded.h5").exists(), "a shard does not assemble");
+    for k in ["0/3", "2/3"] {
+        ok(dispmix(
+            &["flow", "case.toml", "--out", "sharded.h5", "--shard", k],
+            d,
+        ));
+    }
+    ok(dispmix(
+        &["flow", "case.toml", "--out", "sharded.h5", "--resume"],
+        d,
+    ));
+    let (a, b) = (
+        FlowFile::open(&d.join("serial.h5")).unwrap(),
+        FlowFile::open(&d.join("sharded.h5")).unwrap(),
+    );
+    assert_eq!(a.n_steps(), 6);
+    assert_eq!(a.times(), b.times());
+    for i in 0..6 {
+        let (ra, rb) = (a.step(i).unwrap(), b.step(i).unwrap());
+        for ((name, ..), (fa, fb)) in CELL_FIELDS.iter().zip(ra.cells.iter().zip(&rb.cells)) {
+            let scale = fa.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(1e-300);
+            let diff = fa
+                .iter()
+                .zip(fb)
+                .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+            assert!(
+                diff <= 1e-7 * scale,
+                "step {i} {name}: {diff:e} of {scale:e}"
+            );
+        }
+    }
+    // Transient steps depend on each other: sharding them is an input error.
+    write_case(d, &couette_toml("mode = \"transient\"\nsteps = 4"));
+    let out = dispmix(&["flow", "case.toml", "--out", "t.h5", "--shard", "0/2"], d);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("quasi-steady"));
 }

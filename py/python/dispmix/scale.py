@@ -1,12 +1,17 @@
 """Scale-out: a stage's independent tasks on any :class:`concurrent.futures.Executor`.
 
-The DEM campaign's runs (and any other stage whose command takes ``--shard K/N``) are
-independent. :func:`run_sharded` splits such a stage into ``shards`` tasks, submits each to an
-executor (a ``ProcessPoolExecutor``, a Dask ``distributed.Client().get_executor()``, ...), waits
-for them and merges the parts with the stage's ``merge`` command. Every task is a plain call of
-the ``dispmix`` command line with picklable arguments, so any executor whose workers have dispmix
-installed and share the output folder's file system can run it; the merged result equals the
-serial one (each run is seeded by its index, not by the shard it falls in).
+The DEM campaign's runs and the quasi-steady flow's rotor positions are independent.
+:func:`run_sharded` splits such a stage into ``shards`` tasks, submits each to an executor (a
+``ProcessPoolExecutor``, a Dask ``distributed.Client().get_executor()``, ...), waits for them and
+merges the parts. Every task is a plain call of the ``dispmix`` command line with picklable
+arguments, so any executor whose workers have dispmix installed and share the output folder's file
+system can run it.
+
+- ``"dem"``: shard K takes every N-th run (``dispmix dem campaign --shard K/N``), then
+  ``dispmix dem merge``; the merged file equals the serial one (each run is seeded by its index).
+- ``"flow"``: shard K solves the K-th contiguous block of rotor positions into ``flow.h5.parts/``
+  (``dispmix flow --shard K/N``), then ``dispmix flow --resume`` assembles ``flow.h5``; each block
+  starts from rest, so the fields equal the serial run's to the Picard tolerance.
 
 Example::
 
@@ -27,10 +32,8 @@ from typing import Any, Dict, List, Optional, Union
 
 from ._dispmix import DispmixError, InvalidArgumentError, case_to_toml, run_cli
 
-#: Stages that can be sharded, with their command (the shard's part file is appended as --out).
-SHARDED = {
-    "dem": (["dem", "campaign"], ["dem", "merge"]),
-}
+#: Stages that can be sharded.
+SHARDED = ("dem", "flow")
 
 
 class _Serial(Executor):
@@ -51,21 +54,16 @@ def run_shard(stage: str, case_path: str, shard: int, shards: int, out_dir: str)
     A module-level function with plain arguments, so executors can pickle it. Resumes: a shard
     rerun after a failure skips the runs it finished.
     """
-    command, _ = SHARDED[stage]
     out = pathlib.Path(out_dir)
-    part = out / f"{stage}-part-{shard}.h5"
-    runs = out / f"{stage}-runs-{shard}"
-    argv = [
-        "--quiet",
-        *command,
-        case_path,
-        "--shard",
-        f"{shard}/{shards}",
-        "--runs-dir",
-        os.fspath(runs),
-        "--out",
-        os.fspath(part),
-    ]
+    if stage == "flow":
+        part = out / "flow.h5.parts"
+        argv = ["--quiet", "flow", case_path, "--shard", f"{shard}/{shards}"]
+        argv += ["--out", os.fspath(out / "flow.h5")]
+    else:
+        part = out / f"{stage}-part-{shard}.h5"
+        runs = out / f"{stage}-runs-{shard}"
+        argv = ["--quiet", "dem", "campaign", case_path, "--shard", f"{shard}/{shards}"]
+        argv += ["--runs-dir", os.fspath(runs), "--out", os.fspath(part)]
     code = run_cli(argv)
     if code != 0:
         raise DispmixError(f"shard {shard}/{shards} of {stage} failed (exit code {code})")
@@ -100,9 +98,12 @@ def run_sharded(
     n = shards or 4
     futures = [executor.submit(run_shard, stage, case_path, k, n, os.fspath(out)) for k in range(n)]
     parts: List[str] = [f.result() for f in futures]
-    _, merge = SHARDED[stage]
     target = out / f"{stage}.h5"
-    code = run_cli(["--quiet", *merge, *parts, "--out", os.fspath(target)])
+    if stage == "flow":
+        merge = ["flow", case_path, "--resume", "--out", os.fspath(target)]
+    else:
+        merge = ["dem", "merge", *parts, "--out", os.fspath(target)]
+    code = run_cli(["--quiet", *merge])
     if code != 0:
         raise DispmixError(f"merging the {stage} parts failed (exit code {code})")
     return target

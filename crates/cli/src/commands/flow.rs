@@ -7,6 +7,7 @@ use anyhow::Result;
 
 use crate::case::Case;
 use crate::figures;
+use crate::stages::dem::campaign::Shard;
 use crate::stages::flow::{run, BarProgress, RunOptions};
 use crate::store::flow::FlowFile;
 
@@ -26,7 +27,13 @@ fn bar(quiet: bool) -> indicatif::ProgressBar {
 
 /// `dispmix flow`: solves, writes `out` (+ `.xdmf`, `.csv`) and the figures `NAME-maps.png`
 /// (velocity, pressure, stress and lambda of the last stored step) and `NAME-cdf.png`.
-pub fn flow_command(case: &Case, out: &Path, resume: bool, quiet: bool) -> Result<()> {
+pub fn flow_command(
+    case: &Case,
+    out: &Path,
+    resume: bool,
+    shard: Option<Shard>,
+    quiet: bool,
+) -> Result<()> {
     let bar = bar(quiet);
     let outcome = run(
         case,
@@ -34,12 +41,27 @@ pub fn flow_command(case: &Case, out: &Path, resume: bool, quiet: bool) -> Resul
         RunOptions {
             resume,
             stop_after: None,
+            shard,
         },
         &BarProgress(&bar),
         &bar,
     );
     bar.finish_and_clear();
     let outcome = outcome?;
+    if let Some(sh) = shard {
+        if !quiet {
+            println!(
+                "flow shard {sh}: {} positions ({} kept from before) in {:.1} s, in {}; once every \
+                 shard is done, `dispmix flow CASE --out {} --resume` assembles the file",
+                outcome.stored,
+                outcome.resumed,
+                outcome.solve_seconds,
+                crate::stages::flow::parts_dir(out).display(),
+                out.display()
+            );
+        }
+        return Ok(());
+    }
     let maps = figure_path(out, "maps");
     let cdf = figure_path(out, "cdf");
     let file = FlowFile::open(out)?;

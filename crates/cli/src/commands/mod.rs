@@ -63,6 +63,10 @@ enum Command {
         /// Continue an interrupted run from its last stored step.
         #[arg(long)]
         resume: bool,
+        /// Solve only block K of N of the rotor positions (quasi-steady mode) into NAME.parts/
+        /// and stop; once every shard is done, a run with --resume assembles the file.
+        #[arg(long)]
+        shard: Option<crate::stages::dem::campaign::Shard>,
     },
     /// The tracking stage: tracers through a stored flow (--flow) or beside the quasi-steady
     /// solver of the case's [flow] section; positions, stress and lambda histories.
@@ -312,9 +316,12 @@ fn run_command(cli: Cli) -> Result<()> {
             quick,
             full,
         } => bench::run(stage, json, quick, full),
-        Command::Flow { case, out, resume } => {
-            flow::flow_command(&load_case(case.as_deref())?, &out, resume, quiet)
-        }
+        Command::Flow {
+            case,
+            out,
+            resume,
+            shard,
+        } => flow::flow_command(&load_case(case.as_deref())?, &out, resume, shard, quiet),
         Command::FlowCdf { files, out } => flow::flow_cdf_command(&files, &out, quiet),
         Command::Dem { action } => dem::run(action, quiet),
         Command::Track { case, flow, out } => {

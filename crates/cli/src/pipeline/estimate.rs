@@ -17,10 +17,11 @@
 //!   `max_time`. Runs are independent: one per core.
 //! - **fpt, pbe**: seconds at most; timed directly for the PBE.
 //!
-//! Split over `k` nodes like this one (2 cores each): the flow and tracking of each power-law
-//! index are independent tasks (one node each; within a node both cores work on one task), and
-//! the DEM runs are spread over all cores (`dispmix dem campaign --shard`); stages run one after
-//! the other, the DEM at the same time as the flow. Largest task first on the least-loaded node.
+//! Split over `k` nodes like this one (2 cores each): the rotor positions of the flow are spread
+//! in blocks (`dispmix flow --shard`; both cores of a node on one block, each block starting from
+//! rest once), the tracking of each power-law index is one task (a node each), and the DEM runs
+//! are spread over all cores (`dispmix dem campaign --shard`); flow then tracking, the DEM beside
+//! them, then the PBE. Largest task first on the least-loaded node.
 
 use std::time::Instant;
 
@@ -99,10 +100,17 @@ fn flow_cost(case: &Case, indices: &[f64]) -> Result<StageCost> {
     let cells = flow_cells(&settings.geometry)?;
     let scale = (cells as f64 / n1 as f64).powf(exponent);
     let positions = settings.stored_steps().len();
-    let per_index = scale * (w1 * positions.saturating_sub(1) as f64 + c1);
+    // Blocks of positions are independent (`dispmix flow --shard`): one task per position, each
+    // block starting cold once (the difference is added to every task as a bound).
+    let cold_extra = scale * (c1 - w1).max(0.0);
+    let per_position = scale * w1;
+    let mut tasks = vec![per_position; positions * indices.len()];
+    for t in tasks.iter_mut().step_by(positions.max(1)) {
+        *t += cold_extra;
+    }
     Ok(StageCost {
         stage: "flow".into(),
-        tasks: vec![per_index; indices.len()],
+        tasks,
         cores_per_task: 2,
         basis: format!(
             "{positions} positions x {} n on {cells} cells; measured {:.2} s per warm position at \

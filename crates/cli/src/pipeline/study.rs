@@ -223,6 +223,7 @@ fn flow_for_index(p: &mut Pipeline, case: &Case, n: f64) -> Result<String> {
                 RunOptions {
                     resume: true,
                     stop_after: None,
+                    shard: None,
                 },
                 &BarProgress(&bar),
                 &bar,

@@ -371,6 +371,8 @@ pub struct ResumeFrom {
     pub stored_done: usize,
     /// The restart levels of the last stored step (transient runs).
     pub restart: Option<(State, Option<State>)>,
+    /// Stop before this stored step (a shard's block ends there; quasi-steady only).
+    pub stored_end: Option<usize>,
 }
 
 /// Turns a solver failure into a one-line error naming what diverged and what to try.
@@ -431,7 +433,8 @@ pub fn solve(
         Mode::QuasiSteady => {
             let mut solver = QuasiSteadySolver::new(mesh, settings.params.clone())
                 .map_err(|e| InputError::new(format!("flow: {e}")))?;
-            for (s, &k) in stored.iter().enumerate().skip(from.stored_done) {
+            let end = from.stored_end.unwrap_or(stored.len()).min(stored.len());
+            for (s, &k) in stored.iter().enumerate().take(end).skip(from.stored_done) {
                 let t = k as f64 * dt;
                 let sol = solver
                     .solve_at_time(t, progress)
@@ -609,7 +612,12 @@ fn part_path(parts: &Path, s: usize) -> PathBuf {
 
 /// Stored steps complete in `parts` (a contiguous run from 0).
 fn complete_parts(parts: &Path) -> usize {
-    let mut s = 0;
+    complete_parts_from(parts, 0)
+}
+
+/// The end of the contiguous run of complete parts from stored step `from`.
+fn complete_parts_from(parts: &Path, from: usize) -> usize {
+    let mut s = from;
     while store::is_hdf5(&part_path(parts, s)) && hdf5::File::open(part_path(parts, s)).is_ok() {
         s += 1;
     }
@@ -623,6 +631,10 @@ pub struct RunOptions {
     pub resume: bool,
     /// Stop after this many stored steps have been written (tests simulate a killed run).
     pub stop_after: Option<usize>,
+    /// Solve only this shard's contiguous block of the stored positions into the parts folder
+    /// and stop (quasi-steady mode): shards on several machines sharing the folder, then a run
+    /// with `resume` assembles the file from the complete parts.
+    pub shard: Option<crate::stages::dem::campaign::Shard>,
 }
 
 /// Runs the flow stage of `case` into `out`, `progress` seeing every Picard iteration and
@@ -651,7 +663,15 @@ pub fn run(
     }
     let parts = parts_dir(out);
     let fp_file = parts.join("fingerprint");
-    let keep = options.resume && std::fs::read_to_string(&fp_file).ok().as_deref() == Some(&fp);
+    if options.shard.is_some() && settings.mode != Mode::QuasiSteady {
+        return Err(InputError::new(
+            "--shard: the positions are independent only in flow.mode = \"quasi-steady\"",
+        )
+        .into());
+    }
+    // Shards share the parts folder: each keeps what the others wrote.
+    let keep = (options.resume || options.shard.is_some())
+        && std::fs::read_to_string(&fp_file).ok().as_deref() == Some(&fp);
     if !keep {
         if parts.exists() {
             std::fs::remove_dir_all(&parts)
@@ -663,7 +683,16 @@ pub fn run(
     }
     let layout_path = parts.join("layout.h5");
     let stored_total = settings.stored_steps().len();
-    let done = if store::is_hdf5(&layout_path) {
+    let (block_start, block_end) = match options.shard {
+        Some(sh) => (
+            sh.index * stored_total / sh.count,
+            (sh.index + 1) * stored_total / sh.count,
+        ),
+        None => (0, stored_total),
+    };
+    let done = if options.shard.is_some() {
+        complete_parts_from(&parts, block_start).min(block_end)
+    } else if store::is_hdf5(&layout_path) {
         complete_parts(&parts).min(stored_total)
     } else {
         0
@@ -692,6 +721,7 @@ pub fn run(
         ResumeFrom {
             stored_done: done,
             restart,
+            stored_end: Some(block_end),
         },
         progress,
         |s| {
@@ -729,6 +759,17 @@ pub fn run(
             parts.display()
         )
     })?;
+    if options.shard.is_some() {
+        return Ok(FlowOutcome {
+            cached: false,
+            stored: block_end - block_start,
+            resumed: done - block_start,
+            cells,
+            mean_lambda: f64::NAN,
+            max_stress: f64::NAN,
+            solve_seconds,
+        });
+    }
     let d = assemble(case, &settings, &fp, out, &parts, stored_total)?;
     std::fs::remove_dir_all(&parts).ok();
     Ok(FlowOutcome {
