@@ -471,6 +471,8 @@ fn _dispmix(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<sd::PyMobilitySolution>()?;
     m.add_function(wrap_pyfunction!(sd::solve_mobility, m)?)?;
     m.add_function(wrap_pyfunction!(sd::generate_agglomerate, m)?)?;
+    m.add_class::<sd::PyBreakupResult>()?;
+    m.add_function(wrap_pyfunction!(sd::simulate_breakup, m)?)?;
     m.add_class::<track::PyShepard2D>()?;
     m.add_class::<track::PyBreakupFrequency>()?;
     m.add_function(wrap_pyfunction!(track::breakup_frequency, m)?)?;

@@ -81,3 +81,37 @@ def test_generated_agglomerates_obey_the_fractal_law(n):
 def test_generator_bad_parameters():
     with pytest.raises(dispmix.InvalidArgumentError, match="df"):
         sd.generate_agglomerate(24, df=3.5)
+
+
+def test_small_agglomerate_breaks_under_the_ramp():
+    x = sd.generate_agglomerate(12, seed=0)
+    res = sd.simulate_breakup(x, stress_rate=2e6, hold_steps_stable=200, max_time=0.5)
+    assert res.critical_stress is not None and res.critical_stress > 0
+    # The stress at breakup lies on the ramp, at the breakup time.
+    assert abs(res.critical_stress - 2e6 * res.breakup_time) < 2e6 * 2e-5
+    assert res.fragments_first.sum() == 12 and len(res.fragments_first) >= 2
+    assert res.fragments_final.sum() == 12
+    assert list(res.fragments_first) == sorted(res.fragments_first, reverse=True)
+    n = len(res.times)
+    assert n >= 2 and res.rg.shape == res.coordination.shape == res.fragments.shape == (n,)
+    # Starts as the generated tree: 11 bonds, coordination 2 (n - 1)/n, one fragment.
+    assert res.coordination[0] == pytest.approx(22 / 12)
+    assert res.fragments[0] == 1
+    assert res.final_positions.shape == (12, 3)
+
+
+@pytest.mark.parametrize(
+    "positions, kwargs, name",
+    [
+        ([[0, 0, 0], [1.5, 0, 0]], {}, "overlap"),
+        ([[0, 0, 0], [np.nan, 0, 0]], {}, "positions"),
+        ([[0, 0, 0], [2, 0, 0]], dict(radius=0.0), "radius"),
+        ([[0, 0, 0], [2, 0, 0]], dict(gradient=np.eye(3)), "traceless"),
+        ([[0, 0, 0], [2, 0, 0]], dict(viscosity=-1.0), "viscosity"),
+        ([[0, 0, 0], [2, 0, 0]], dict(dt=0.0), "dt"),
+    ],
+)
+def test_simulate_breakup_bad_input(positions, kwargs, name):
+    with pytest.raises(dispmix.InvalidArgumentError) as info:
+        sd.simulate_breakup(np.array(positions, dtype=float), **kwargs)
+    assert name in str(info.value).lower()

@@ -195,6 +195,62 @@ def solve_mobility(
 ) -> MobilitySolution:
     """Stokesian-dynamics mobility problem; see ``dispmix.sd.solve_mobility``."""
 
+class BreakupResult:
+    """Outcome of one shear ramp (``dispmix.sd.simulate_breakup``)."""
+
+    critical_stress: Optional[float]
+    """Stress at the first breakup, Pa; None if the agglomerate did not break."""
+    breakup_time: Optional[float]
+    """Time of the first breakup, s."""
+    times: NDArray[np.float64]
+    """Times of the history rows, s."""
+    stress: NDArray[np.float64]
+    """Imposed stress of each row, Pa."""
+    strain: NDArray[np.float64]
+    """Accumulated generalised strain of each row."""
+    rg: NDArray[np.float64]
+    """Radius of gyration of all spheres over a."""
+    rg_largest: NDArray[np.float64]
+    """Radius of gyration of the largest fragment over a."""
+    coordination: NDArray[np.float64]
+    """Mean coordination number (bonds per sphere)."""
+    fragments: NDArray[np.uint64]
+    """Number of fragments of each row."""
+    fragments_first: NDArray[np.uint64]
+    """Fragment sizes right after the first breakup, descending."""
+    fragments_final: NDArray[np.uint64]
+    """Fragment sizes at the end, descending."""
+    final_positions: NDArray[np.float64]
+    """Sphere centres at the end, units of a, shape (n, 3)."""
+    steps: int
+    """Time steps taken."""
+    restructuring_events: int
+    """Contacts formed during the run."""
+    bonds_broken: int
+    """Bonds broken during the run."""
+    plastic_slips: int
+    """Bond-steps with a spring at its plastic limit."""
+    equilibrium: bool
+    """Whether the fragment distribution reached the stable criterion."""
+
+def simulate_breakup(
+    positions: ArrayLike,
+    *,
+    radius: float = 1e-7,
+    hamaker: float = 9.66e-20,
+    viscosity: float = 1e3,
+    stress_rate: float = 1e6,
+    initial_stress: float = 0.0,
+    dt: float = 1e-5,
+    far_field_refresh: int = 10,
+    hold_steps_stable: int = 10_000,
+    max_time: float = 1.0,
+    record_every: int = 100,
+    gradient: Optional[ArrayLike] = None,
+    threads: bool = False,
+) -> BreakupResult:
+    """Stokesian-dynamics DEM under a shear ramp; see ``dispmix.sd.simulate_breakup``."""
+
 def generate_agglomerate(
     n: int, *, df: float = 2.3, kf: Optional[float] = None, seed: int = 0
 ) -> Tuple[NDArray[np.float64], NDArray[np.uint64]]:
