@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The main job: `dispmix run` on its built-in default case, into ./dispmix-out.
+# The main job: `dispmix run` on its built-in quick preset (every stage, minutes on 2 cores), into ./dispmix-out.
 # Extra arguments go to `dispmix run` (e.g. a case file, or --out DIR).
 set -euo pipefail
 source "$(dirname "$0")/setup.sh"

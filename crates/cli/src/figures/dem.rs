@@ -125,6 +125,7 @@ fn log_log(series: &[Series], title: &str, y_desc: &str, target: &Path) -> Resul
             .configure_mesh()
             .x_desc("radius of gyration Rg/a")
             .y_desc(y_desc)
+            .x_labels(12)
             .x_label_formatter(&|v| format!("{v:.1}"))
             .y_label_formatter(&sci)
             .label_style((FONT, 18))
