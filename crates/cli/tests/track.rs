@@ -49,6 +49,9 @@ fn track_chains_from_flow_into_fpt() {
     ));
     assert!(text.contains("30 tracers x 11 records"), "{text}");
     assert!(text.contains("put-backs"), "{text}");
+    for fig in ["track-trajectories.png", "track-stress.png"] {
+        assert!(d.join(fig).metadata().unwrap().len() > 10_000, "{fig}");
+    }
     // The file: shapes, units, the put-back count.
     let f = hdf5::File::open(d.join("track.h5")).unwrap();
     let g = f.group("track").unwrap();

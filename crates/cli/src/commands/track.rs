@@ -5,7 +5,7 @@ use std::path::Path;
 use anyhow::Result;
 
 use crate::case::Case;
-use crate::stages::track::stage::run_stage;
+use crate::stages::track::stage::{figure_path, run_stage};
 
 /// The progress bar of a tracking run (hidden when `quiet`).
 fn bar(quiet: bool) -> indicatif::ProgressBar {
@@ -49,6 +49,11 @@ pub fn track_command(case: &Case, flow: Option<&Path>, out: &Path, quiet: bool) 
         outcome.seconds,
         1e3 * outcome.seconds / h.samples() as f64
     );
-    println!("wrote {}", out.display());
+    println!(
+        "wrote {}, {} and {}",
+        out.display(),
+        figure_path(out, "trajectories").display(),
+        figure_path(out, "stress").display()
+    );
     Ok(())
 }

@@ -4,12 +4,14 @@
 mod flow;
 mod fpt;
 mod pbe;
+mod track;
 
 use std::sync::Once;
 
 pub use self::flow::{flow_cdf, flow_maps};
 pub use self::fpt::{fpt_figure, FrequencyCurve};
 pub use self::pbe::pbe_figure;
+pub use self::track::{stress_series_figure, trajectories_figure};
 
 /// The font family name every figure uses.
 pub(crate) const FONT: &str = "sans-serif";

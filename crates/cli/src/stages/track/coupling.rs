@@ -31,6 +31,28 @@ pub enum TrackDomain {
     Annulus(Annulus),
 }
 
+impl TrackDomain {
+    /// The walls at time `t` as closed polylines, for drawing.
+    pub fn outline(&self, t: f64) -> Vec<Vec<[f64; 2]>> {
+        match self {
+            Self::Mixer(d) => d.outline(t, 360),
+            Self::Annulus(d) => [d.inner(), d.outer()]
+                .into_iter()
+                .filter(|&r| r > 0.0)
+                .map(|r| {
+                    let c = d.centre();
+                    (0..=360)
+                        .map(|i| {
+                            let a = std::f64::consts::TAU * i as f64 / 360.0;
+                            [c[0] + r * a.cos(), c[1] + r * a.sin()]
+                        })
+                        .collect()
+                })
+                .collect(),
+        }
+    }
+}
+
 impl Domain for TrackDomain {
     fn contains(&self, p: [f64; 2], t: f64) -> bool {
         match self {

@@ -115,6 +115,37 @@ impl MixerDomain {
         lobes + 2.0 * h * 2.0 * self.bridge_end - 2.0 * self.profile.area()
     }
 
+    /// The walls at time `t` as closed polylines (chamber, then each rotor), `n` points per
+    /// curve, for drawing.
+    pub fn outline(&self, t: f64, n: usize) -> Vec<Vec<[f64; 2]>> {
+        let (h, x_r, b) = (self.half_height, self.bridge_end, self.beta);
+        let arc = |c: [f64; 2], a0: f64, a1: f64| {
+            (0..=n).map(move |i| {
+                let a = a0 + (a1 - a0) * i as f64 / n as f64;
+                [c[0] + self.lobe * a.cos(), c[1] + self.lobe * a.sin()]
+            })
+        };
+        // Counter-clockwise: right lobe from its bottom junction round to its top one, the ram,
+        // the left lobe from its top junction round to its bottom one, the door.
+        let mut chamber: Vec<[f64; 2]> = arc(self.centres[1], -PI + b, PI - b).collect();
+        chamber.extend(arc(self.centres[0], b, TAU - b));
+        chamber.push([x_r, -h]);
+        let mut lines = vec![chamber];
+        for k in 0..2 {
+            let (c, a) = (self.centres[k], self.rotor_angle(k, t));
+            lines.push(
+                (0..=n)
+                    .map(|i| {
+                        let th = TAU * i as f64 / n as f64;
+                        let r = self.profile.radius(th);
+                        [c[0] + r * (th + a).cos(), c[1] + r * (th + a).sin()]
+                    })
+                    .collect(),
+            );
+        }
+        lines
+    }
+
     /// Rotor `k`'s tip direction at time `t`, rad.
     fn rotor_angle(&self, k: usize, t: f64) -> f64 {
         self.tips[k] + self.omegas[k] * t

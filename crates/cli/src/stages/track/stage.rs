@@ -128,19 +128,20 @@ pub fn run_stage(
     let started = Instant::now();
     let progress = |n: usize| bar.set_position(n as u64);
     let start = |len: usize| bar.set_length(len as u64);
-    let histories = match flow {
+    let (histories, domain) = match flow {
         Some(path) => {
             let file = FlowFile::open(path)?;
             let flow_settings = flow_settings_of(&file)?;
             let domain = domain_of(&flow_settings.geometry)?;
-            run_stored(
+            let h = run_stored(
                 &settings,
                 &file,
                 &domain,
                 period_of(&flow_settings),
                 progress,
                 start,
-            )?
+            )?;
+            (h, domain)
         }
         None => {
             let flow_settings = FlowSettings::resolve(&case.flow)?;
@@ -154,14 +155,15 @@ pub fn run_stage(
             let domain = domain_of(&flow_settings.geometry)?;
             let mesh = flow_settings.geometry.mesh()?;
             let mut solver = QuasiSteadySolver::new(mesh, flow_settings.params.clone())?;
-            run_in_process(
+            let h = run_in_process(
                 &settings,
                 &mut solver,
                 flow_settings.dt,
                 &domain,
                 progress,
                 start,
-            )?
+            )?;
+            (h, domain)
         }
     };
     let seconds = started.elapsed().as_secs_f64();
@@ -183,10 +185,43 @@ pub fn run_stage(
             },
         )
     })?;
+    draw_figures(&histories, &domain, out)?;
     Ok(TrackOutcome {
         cached: false,
         histories: Some(histories),
         seconds,
         source,
     })
+}
+
+/// `NAME-what.png` beside `out`.
+pub fn figure_path(out: &Path, what: &str) -> std::path::PathBuf {
+    let stem = out.file_stem().unwrap_or_default().to_string_lossy();
+    out.with_file_name(format!("{stem}-{what}.png"))
+}
+
+/// The stress the stress-history figure marks: the 90th percentile of every recorded stress.
+pub fn figure_threshold(h: &TrackHistories) -> f64 {
+    let mut all: Vec<f64> = h.stress.iter().copied().filter(|s| s.is_finite()).collect();
+    all.sort_by(f64::total_cmp);
+    all.get(all.len() * 9 / 10).copied().unwrap_or(0.0)
+}
+
+/// `NAME-trajectories.png` (eight tracers over the walls at the first record) and
+/// `NAME-stress.png` (tracer 0's stress with the 90th percentile of all stresses as the line).
+pub fn draw_figures(h: &TrackHistories, domain: &TrackDomain, out: &Path) -> Result<()> {
+    crate::figures::trajectories_figure(
+        &domain.outline(h.time[0]),
+        &h.position,
+        h.samples(),
+        8,
+        &figure_path(out, "trajectories"),
+    )?;
+    crate::figures::stress_series_figure(
+        &h.time,
+        h.stress_of(0),
+        figure_threshold(h),
+        0,
+        &figure_path(out, "stress"),
+    )
 }
