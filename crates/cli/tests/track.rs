@@ -103,6 +103,24 @@ fn track_chains_from_flow_into_fpt() {
     ));
     assert!(fpt.contains("30 trajectories x 11 samples"), "{fpt}");
     assert!(d.join("fpt.csv").exists() && d.join("fpt.png").exists());
+    // Several tables in one Fig. 10 (here the same one twice, as two fluids would be).
+    ok(&dispmix(
+        &[
+            "fpt-figure",
+            "fpt.h5",
+            "fpt.h5",
+            "--label",
+            "n = 0.5",
+            "--label",
+            "again",
+            "--out",
+            "fig10.png",
+        ],
+        d,
+    ));
+    assert!(d.join("fig10.png").metadata().unwrap().len() > 10_000);
+    let out = dispmix(&["fpt-figure", "fpt.h5", "--label", "a", "--label", "b"], d);
+    assert_eq!(out.status.code(), Some(2));
     // In-process on the same case: the same histories up to the flow solver's tolerance (its
     // refactorisation schedule follows measured times, so two solves of a position agree to the
     // Picard tolerance, 1e-6, not bit for bit; the bitwise comparison on one flow is the unit

@@ -15,6 +15,7 @@ use crate::stages::pbe::{PbeRun, PbeSettings};
 use crate::{bench, figures, store};
 
 mod flow;
+mod fpt_figure;
 mod track;
 
 /// dispmix: how filler agglomerates break up in an internal mixer, from the flow to the
@@ -60,6 +61,19 @@ enum Command {
         flow: Option<PathBuf>,
         /// Output HDF5 file (also NAME-trajectories.png and NAME-stress.png).
         #[arg(long, short, default_value = "track.h5")]
+        out: PathBuf,
+    },
+    /// Several breakup-frequency tables in one figure (the paper's Fig. 10 bottom: n = 0.2, 0.4
+    /// and 0.8 overlaid).
+    FptFigure {
+        /// Files written by `dispmix fpt`.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Legend label of each file, in order (default: the file names).
+        #[arg(long = "label")]
+        labels: Vec<String>,
+        /// Output PNG.
+        #[arg(long, short, default_value = "fig10_breakup_frequency.png")]
         out: PathBuf,
     },
     /// Stress CDFs of several flow files in one figure (the paper's Fig. 4).
@@ -258,6 +272,9 @@ fn run_command(cli: Cli) -> Result<()> {
             flow::flow_command(&load_case(case.as_deref())?, &out, resume, quiet)
         }
         Command::FlowCdf { files, out } => flow::flow_cdf_command(&files, &out, quiet),
+        Command::FptFigure { files, labels, out } => {
+            fpt_figure::fpt_figure_command(&files, &labels, &out, quiet)
+        }
         Command::Track { case, flow, out } => {
             track::track_command(&load_case(case.as_deref())?, flow.as_deref(), &out, quiet)
         }
