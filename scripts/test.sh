@@ -13,6 +13,10 @@ cargo test --quiet
 echo "== cargo test --release (flow convergence orders)"
 cargo test --release --quiet -p dispmix-flow
 
+# Tracking on a solved mixer flow (the release-only test of the cli's tracking stage).
+echo "== cargo test --release (tracking on the mixer)"
+cargo test --release --quiet -p dispmix-cli --lib stages::track
+
 echo "== build and install the wheel"
 python -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps .
 

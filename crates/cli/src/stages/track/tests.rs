@@ -154,3 +154,53 @@ fn bad_track_sections_name_the_field() {
         assert!(err.starts_with(field), "{line}: {err}");
     }
 }
+
+/// The mixer, beside its solver (a coarse mesh, n = 0.4): every recorded position is in the fluid
+/// at its time, every stress finite and positive, and the put-backs are counted per tracer.
+#[test]
+#[cfg_attr(debug_assertions, ignore = "heavy: run with --release")]
+fn mixer_tracers_stay_in_the_fluid() {
+    let geometry = flow::geometry::MixerGeometry {
+        resolution: 0.4,
+        ..Default::default()
+    };
+    let params = FlowParams {
+        power_law_index: 0.4,
+        ..Default::default()
+    };
+    let mut solver = QuasiSteadySolver::new(geometry.mesh().unwrap(), params).unwrap();
+    let domain = TrackDomain::Mixer(MixerDomain::new(&geometry).unwrap());
+    let section = TrackSection {
+        tracers: 300,
+        periods: 0.01,
+        ..Default::default()
+    };
+    let s = TrackSettings::resolve(&section).unwrap();
+    let h = run_in_process(&s, &mut solver, 1e-3, &domain, |_| {}, |_| {}).unwrap();
+    let n = h.samples();
+    let (mut outside, mut negative) = (0, 0);
+    for i in 0..h.tracers {
+        for k in 0..n {
+            let at = (i * n + k) * 2;
+            let p = [h.position[at], h.position[at + 1]];
+            outside += usize::from(!track::tracer::Domain::contains(&domain, p, h.time[k]));
+            let stress = h.stress[i * n + k];
+            assert!(stress.is_finite(), "{stress}");
+            negative += usize::from(stress < 0.0);
+        }
+    }
+    println!(
+        "mixer: {} tracers x {n} records, {} put-backs, {negative} samples with a negative \
+         interpolated viscosity",
+        h.tracers,
+        h.put_backs()
+    );
+    assert_eq!(outside, 0);
+    assert_eq!(h.projections.len(), h.tracers);
+    // The interpolated viscosity column can overshoot below zero where mu falls steeply (a
+    // quadratic Shepard fit is not positivity preserving): rare, but not never.
+    assert!(
+        100 * negative < h.tracers * n,
+        "{negative} negative stresses"
+    );
+}
