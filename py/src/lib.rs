@@ -434,17 +434,21 @@ fn run_study(
         };
         dispmix_cli::run_study(&case, &label, std::path::Path::new(&out_dir), quiet)
     });
-    result.map_err(|err| {
-        let message = err
-            .chain()
-            .map(|e| e.to_string())
-            .collect::<Vec<_>>()
-            .join(": ");
-        match dispmix_cli::error::exit_status_of(&err) {
-            dispmix_cli::ExitStatus::Error => InvalidArgumentError::new_err(message),
-            _ => DispmixError::new_err(message),
-        }
-    })
+    result.map_err(cli_err)
+}
+
+/// A cli error chain as a Python exception: [`InvalidArgumentError`] for bad input (what exits
+/// with code 2 on the command line), [`DispmixError`] otherwise; the message joins the chain.
+pub(crate) fn cli_err(err: anyhow::Error) -> PyErr {
+    let message = err
+        .chain()
+        .map(|e| e.to_string())
+        .collect::<Vec<_>>()
+        .join(": ");
+    match dispmix_cli::error::exit_status_of(&err) {
+        dispmix_cli::ExitStatus::Error => InvalidArgumentError::new_err(message),
+        _ => DispmixError::new_err(message),
+    }
 }
 
 /// The default case file, commented (what `dispmix case init` writes).
@@ -475,6 +479,7 @@ fn _dispmix(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<track::PyShepard2D>()?;
     m.add_class::<track::PyBreakupFrequency>()?;
     m.add_function(wrap_pyfunction!(track::breakup_frequency, m)?)?;
+    m.add_function(wrap_pyfunction!(track::track_run, m)?)?;
     m.add_function(wrap_pyfunction!(default_case_toml, m)?)?;
     m.add_function(wrap_pyfunction!(run_study, m)?)?;
     m.add_class::<flow::PyFlowResult>()?;

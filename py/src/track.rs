@@ -268,3 +268,35 @@ pub fn breakup_frequency(
         dt,
     })
 }
+
+/// Runs the tracking stage; see `dispmix.track.run`. Returns `(tracers, records, put-backs)`, or
+/// `None` when the output was already up to date.
+#[pyfunction]
+#[pyo3(signature = (case_json = None, case_path = None, flow = None, out = "track.h5".to_string()))]
+pub fn track_run(
+    py: Python<'_>,
+    case_json: Option<String>,
+    case_path: Option<std::path::PathBuf>,
+    flow: Option<std::path::PathBuf>,
+    out: String,
+) -> PyResult<Option<(usize, usize, u64)>> {
+    use dispmix_cli::case::Case;
+    py.detach(|| -> anyhow::Result<Option<(usize, usize, u64)>> {
+        let case = match (case_json, case_path) {
+            (Some(json), _) => Case::from_json(&json)?,
+            (None, Some(path)) => Case::load(&path)?,
+            (None, None) => Case::default(),
+        };
+        let bar = indicatif::ProgressBar::hidden();
+        let outcome = dispmix_cli::stages::track::stage::run_stage(
+            &case,
+            flow.as_deref(),
+            std::path::Path::new(&out),
+            &bar,
+        )?;
+        Ok(outcome
+            .histories
+            .map(|h| (h.tracers, h.samples(), h.put_backs())))
+    })
+    .map_err(crate::cli_err)
+}

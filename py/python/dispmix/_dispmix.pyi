@@ -259,3 +259,12 @@ def couette_exact(
     r: ArrayLike, *, r_inner: float, r_outer: float, omega: float, n: float, k: float
 ) -> Tuple[NDArray[np.float64], float]:
     """Exact power-law Couette flow; see ``dispmix.flow.couette_exact``."""
+
+def track_run(
+    case_json: Optional[str] = None,
+    case_path: Optional[str] = None,
+    flow: Optional[str] = None,
+    out: str = "track.h5",
+) -> Optional[Tuple[int, int, int]]:
+    """Run the tracking stage; see ``dispmix.track.run``. ``(tracers, records, put-backs)``, or
+    ``None`` when the output was up to date."""

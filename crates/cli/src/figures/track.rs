@@ -109,7 +109,7 @@ pub fn stress_series_figure(
             .margin(15)
             .x_label_area_size(50)
             .y_label_area_size(80)
-            .build_cartesian_2d(t0..t1, (s_lo / 1.5..s_hi * 1.5).log_scale())?;
+            .build_cartesian_2d(t0..t1, (decade_below(s_lo)..decade_above(s_hi)).log_scale())?;
         chart
             .configure_mesh()
             .x_desc("time (s)")
@@ -142,4 +142,14 @@ pub fn stress_series_figure(
         root.present()?;
         Ok(())
     })
+}
+
+/// The power of ten at or below `v` (so a log axis has at least one labelled decade).
+fn decade_below(v: f64) -> f64 {
+    10f64.powf(v.log10().floor())
+}
+
+/// The power of ten above `v`.
+fn decade_above(v: f64) -> f64 {
+    10f64.powf(v.log10().floor() + 1.0)
 }
