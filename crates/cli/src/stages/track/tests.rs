@@ -204,3 +204,38 @@ fn mixer_tracers_stay_in_the_fluid() {
         "{negative} negative stresses"
     );
 }
+
+/// The half-turn repetition on the real mixer mesh: the values of the flow at t = 0, each rotor
+/// node taking its half-turn partner's, are the flow solved at t = P (to the solver's tolerance).
+#[test]
+#[cfg_attr(debug_assertions, ignore = "heavy: run with --release")]
+fn mixer_flow_repeats_after_half_a_turn() {
+    let geometry = flow::geometry::MixerGeometry {
+        resolution: 0.4,
+        ..Default::default()
+    };
+    let period = geometry.half_turn_period().unwrap();
+    let mut solver =
+        QuasiSteadySolver::new(geometry.mesh().unwrap(), FlowParams::default()).unwrap();
+    let mesh = solver.mesh().clone();
+    let first = solver.solve_at_time(0.0, &NoProgress).unwrap();
+    let map = TrackingMap::new(&mesh, &first).unwrap();
+    let at_0 = map.values(&mesh, &first).unwrap();
+    solver.reset();
+    let later = solver.solve_at_time(period, &NoProgress).unwrap();
+    let at_p = map.values(&mesh, &later).unwrap();
+    let mut worst: f64 = 0.0;
+    for (z, zone) in map.zones().iter().enumerate() {
+        let turned = ZoneTurn::new(zone, period).unwrap().apply(&at_0[z], 1);
+        for c in 0..7 {
+            let scale = at_p[z].iter().fold(0.0f64, |m, v| m.max(v[c].abs()));
+            let diff = turned
+                .iter()
+                .zip(&at_p[z])
+                .fold(0.0f64, |m, (a, b)| m.max((a[c] - b[c]).abs()));
+            worst = worst.max(diff / scale);
+        }
+    }
+    println!("largest difference after a half turn, relative to each column's scale: {worst:.2e}");
+    assert!(worst < 1e-3, "{worst}");
+}
