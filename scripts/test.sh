@@ -18,6 +18,9 @@ cargo test --release --quiet -p dispmix-cli --test flow
 # The DEM's slope-convergence and far-field-reuse tests run thousands of steps: release only.
 echo "== cargo test --release (sd DEM)"
 cargo test --release --quiet -p dispmix-sd
+# Tracking on a solved mixer flow (the release-only test of the cli's tracking stage).
+echo "== cargo test --release (tracking on the mixer)"
+cargo test --release --quiet -p dispmix-cli --lib stages::track
 
 echo "== build and install the wheel"
 python -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps .
