@@ -289,6 +289,17 @@ fn track_for_index(
                 track_stage::run_stage(&case_n, flow_path.as_deref(), &p.path(track_file), &bar);
             bar.finish_and_clear();
             let outcome = outcome?;
+            // The stage draws its figures beside its file; the report gathers figures/.
+            let t = tag(n);
+            for (what, name) in [
+                ("stress", format!("figures/fig10_top_stress_{t}.png")),
+                ("trajectories", format!("figures/trajectories_{t}.png")),
+            ] {
+                let drawn = track_stage::figure_path(&p.path(track_file), what);
+                if drawn.exists() {
+                    std::fs::copy(&drawn, p.path(&name))?;
+                }
+            }
             let mut figures = vec![KeyFigure::new(
                 format!("track/n={n}/seconds"),
                 outcome.seconds,
