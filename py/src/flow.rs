@@ -6,7 +6,7 @@ use pyo3::prelude::*;
 use dispmix_cli::case::Case;
 use dispmix_cli::stages::flow::{solve, FlowSettings, ResumeFrom};
 
-use crate::{vector, DispmixError, InvalidArgumentError};
+use crate::vector;
 
 /// The flow of a case: the mesh, the fields of the last step, per-step diagnostics.
 #[pyclass(frozen, module = "dispmix._dispmix", name = "FlowResult")]
@@ -251,17 +251,7 @@ pub fn flow_solve(
             .collect();
         Ok(out)
     });
-    result.map_err(|err| {
-        let message = err
-            .chain()
-            .map(|e| e.to_string())
-            .collect::<Vec<_>>()
-            .join(": ");
-        match dispmix_cli::error::exit_status_of(&err) {
-            dispmix_cli::ExitStatus::Error => InvalidArgumentError::new_err(message),
-            _ => DispmixError::new_err(message),
-        }
-    })
+    result.map_err(crate::cli_err)
 }
 
 /// Exact power-law Couette flow: `(u_theta(r), torque per unit length)` for an inner cylinder of

@@ -47,15 +47,20 @@ def test_sharded_campaign_equals_the_serial_one(tmp_path):
     assert_same(runs_table(serial), runs_table(sharded))
 
 
-def test_dask_local_cluster_equals_the_serial_campaign(tmp_path):
+def on_dask(stage, case, out, shards):
+    """``run_sharded`` on a real two-worker ``distributed.LocalCluster``."""
     distributed = pytest.importorskip("distributed")
-    serial = dispmix.scale.run_sharded("dem", CASE, tmp_path / "serial", shards=1)
     with distributed.LocalCluster(
         n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
     ) as cluster, distributed.Client(cluster) as client:
-        merged = dispmix.scale.run_sharded(
-            "dem", CASE, tmp_path / "dask", executor=client.get_executor(), shards=4
+        return dispmix.scale.run_sharded(
+            stage, case, out, executor=client.get_executor(), shards=shards
         )
+
+
+def test_dask_local_cluster_equals_the_serial_campaign(tmp_path):
+    serial = dispmix.scale.run_sharded("dem", CASE, tmp_path / "serial", shards=1)
+    merged = on_dask("dem", CASE, tmp_path / "dask", 4)
     assert_same(runs_table(serial), runs_table(merged))
 
 
@@ -72,14 +77,8 @@ FLOW = {
 
 
 def test_flow_positions_on_dask_equal_the_serial_flow(tmp_path):
-    distributed = pytest.importorskip("distributed")
     serial = dispmix.scale.run_sharded("flow", FLOW, tmp_path / "serial", shards=1)
-    with distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
-    ) as cluster, distributed.Client(cluster) as client:
-        merged = dispmix.scale.run_sharded(
-            "flow", FLOW, tmp_path / "dask", executor=client.get_executor(), shards=3
-        )
+    merged = on_dask("flow", FLOW, tmp_path / "dask", 3)
     with h5py.File(serial, "r") as a, h5py.File(merged, "r") as b:
         assert len(a["steps/time"]) == 6
         np.testing.assert_array_equal(a["steps/time"][...], b["steps/time"][...])

@@ -206,7 +206,7 @@ fn render(summary: &Summary, figures: &[String]) -> String {
     for r in &summary.stages {
         let paper = PAPER_COSTS
             .iter()
-            .find(|(s, _)| *s == r.stage)
+            .find(|(s, _)| Some(*s) == r.stage.split(' ').next())
             .map_or("", |(_, c)| c);
         let status = match r.status {
             Status::Computed => "computed",

@@ -148,6 +148,29 @@ fn flow_writes_a_readable_file_with_units_and_a_valid_xdmf() {
     assert!(String::from_utf8_lossy(&again.stdout).contains("cached"));
 }
 
+/// Two flow files with `steps` stored steps at the same times and every cell field equal to 1e-7
+/// of its largest magnitude (a quasi-steady position re-solved from rest agrees to the Picard
+/// tolerance, 1e-10 in these cases).
+fn assert_files_agree(a: &Path, b: &Path, steps: usize, what: &str) {
+    let (a, b) = (FlowFile::open(a).unwrap(), FlowFile::open(b).unwrap());
+    assert_eq!(a.n_steps(), steps);
+    assert_eq!(a.times(), b.times());
+    for i in 0..steps {
+        let (ra, rb) = (a.step(i).unwrap(), b.step(i).unwrap());
+        for ((name, ..), (fa, fb)) in CELL_FIELDS.iter().zip(ra.cells.iter().zip(&rb.cells)) {
+            let scale = fa.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(1e-300);
+            let diff = fa
+                .iter()
+                .zip(fb)
+                .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+            assert!(
+                diff <= 1e-7 * scale,
+                "{what} step {i} {name}: {diff:e} of {scale:e}"
+            );
+        }
+    }
+}
+
 /// Runs `case` into `out`, stopping after `stop` stored steps when given.
 fn run_case(case: &Case, out: &Path, resume: bool, stop: Option<usize>) -> anyhow::Result<usize> {
     let bar = indicatif::ProgressBar::hidden();
@@ -184,26 +207,7 @@ fn resume_after_a_kill_equals_an_uninterrupted_run() {
         assert!(!part.exists() && parts_dir(&part).exists());
         assert_eq!(run_case(&case, &part, true, None).unwrap(), 2, "{mode}");
         assert!(!parts_dir(&part).exists());
-        let (a, b) = (
-            FlowFile::open(&whole).unwrap(),
-            FlowFile::open(&part).unwrap(),
-        );
-        assert_eq!(a.n_steps(), 3);
-        assert_eq!(a.times(), b.times());
-        for i in 0..3 {
-            let (ra, rb) = (a.step(i).unwrap(), b.step(i).unwrap());
-            for ((name, ..), (fa, fb)) in CELL_FIELDS.iter().zip(ra.cells.iter().zip(&rb.cells)) {
-                let scale = fa.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(1e-300);
-                let diff = fa
-                    .iter()
-                    .zip(fb)
-                    .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
-                assert!(
-                    diff <= 1e-7 * scale,
-                    "{mode} step {i} {name}: {diff:e} of {scale:e}"
-                );
-            }
-        }
+        assert_files_agree(&whole, &part, 3, mode);
         // Without --resume the parts are discarded and the run starts over.
         let err = run_case(&case, &dir.path().join("p2.h5"), false, Some(1)).unwrap_err();
         assert!(format!("{err:#}").contains("1 of 3"), "{err:#}");
@@ -398,26 +402,7 @@ fn flow_shards_assemble_into_the_serial_file() {
         &["flow", "case.toml", "--out", "sharded.h5", "--resume"],
         d,
     ));
-    let (a, b) = (
-        FlowFile::open(&d.join("serial.h5")).unwrap(),
-        FlowFile::open(&d.join("sharded.h5")).unwrap(),
-    );
-    assert_eq!(a.n_steps(), 6);
-    assert_eq!(a.times(), b.times());
-    for i in 0..6 {
-        let (ra, rb) = (a.step(i).unwrap(), b.step(i).unwrap());
-        for ((name, ..), (fa, fb)) in CELL_FIELDS.iter().zip(ra.cells.iter().zip(&rb.cells)) {
-            let scale = fa.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(1e-300);
-            let diff = fa
-                .iter()
-                .zip(fb)
-                .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
-            assert!(
-                diff <= 1e-7 * scale,
-                "step {i} {name}: {diff:e} of {scale:e}"
-            );
-        }
-    }
+    assert_files_agree(&d.join("serial.h5"), &d.join("sharded.h5"), 6, "sharded");
     // Transient steps depend on each other: sharding them is an input error.
     write_case(d, &couette_toml("mode = \"transient\"\nsteps = 4"));
     let out = dispmix(&["flow", "case.toml", "--out", "t.h5", "--shard", "0/2"], d);
