@@ -669,7 +669,29 @@ pub fn run(
         )
         .into());
     }
-    // Shards share the parts folder: each keeps what the others wrote.
+    // Shards share the parts folder and may start at the same moment: none ever clears it, each
+    // keeps what the others wrote, and the fingerprint goes in through a temporary of its own.
+    if options.shard.is_some() {
+        std::fs::create_dir_all(&parts)
+            .with_context(|| format!("cannot create {}", parts.display()))?;
+        match std::fs::read_to_string(&fp_file).ok() {
+            Some(found) if found != fp => {
+                return Err(InputError::new(format!(
+                    "{} holds the parts of another case; remove it to start these shards",
+                    parts.display()
+                ))
+                .into());
+            }
+            Some(_) => {}
+            None => {
+                let own = parts.join(format!("fingerprint.{}", std::process::id()));
+                std::fs::write(&own, &fp)
+                    .with_context(|| format!("cannot write {}", own.display()))?;
+                std::fs::rename(&own, &fp_file)
+                    .with_context(|| format!("cannot write {}", fp_file.display()))?;
+            }
+        }
+    }
     let keep = (options.resume || options.shard.is_some())
         && std::fs::read_to_string(&fp_file).ok().as_deref() == Some(&fp);
     if !keep {
@@ -731,8 +753,14 @@ pub fn run(
             if map.is_none() {
                 let m = TrackingMap::new(&mesh, s.solution)?;
                 if !store::is_hdf5(&layout_path) {
-                    store::write_atomically(&layout_path, "flow-layout", "", |f| {
+                    // Shards may write it at the same time: each through its own temporary,
+                    // renamed over the same (identical) file.
+                    let own = parts.join(format!("layout.{}.h5", std::process::id()));
+                    store::write_atomically(&own, "flow-layout", "", |f| {
                         write_mesh(f, &stored_mesh, m.zones())
+                    })?;
+                    std::fs::rename(&own, &layout_path).with_context(|| {
+                        format!("cannot move {} to {}", own.display(), layout_path.display())
                     })?;
                 }
                 map = Some(m);
