@@ -3,8 +3,8 @@
 //!
 //! # The model
 //!
-//! - **flow**: a warm quasi-steady position is timed on the quick mesh (~20k cells) and on the
-//!   ~45k one; the cost per position grows as `cells^e` with `e` fitted from the two (the
+//! - **flow**: two warm quasi-steady positions are timed on the quick mesh (~20k cells) and on
+//!   the ~90k one; the cost per position grows as `cells^e` with `e` fitted from the two (the
 //!   documented growth is ~1.17, see `docs/flow-performance.md`), extrapolated to the case's
 //!   mesh, times the stored positions, per power-law index, plus a cold first position (3 warm
 //!   ones, measured ratio at 20k cells).
@@ -20,8 +20,9 @@
 //! Split over `k` nodes like this one (2 cores each): the rotor positions of the flow are spread
 //! in blocks (`dispmix flow --shard`; both cores of a node on one block, each block starting from
 //! rest once), the tracking of each power-law index is one task (a node each), and the DEM runs
-//! are spread over all cores (`dispmix dem campaign --shard`); flow then tracking, the DEM beside
-//! them, then the PBE. Largest task first on the least-loaded node.
+//! are spread over all cores (`dispmix dem campaign --shard`); the stages one after the other,
+//! each over every node. Largest task first on the least-loaded node. The calibration runs are
+//! short single measurements: on a shared machine the estimate varies by tens of percent.
 
 use std::time::Instant;
 
@@ -77,9 +78,11 @@ fn time_positions(settings: &FlowSettings, geometry: &Geometry) -> Result<(f64, 
     let t0 = Instant::now();
     solver.solve_at_time(0.0, &flow::NoProgress)?;
     let cold = t0.elapsed().as_secs_f64();
+    // Two warm positions, as the sweep solves them (each from the previous one).
     let t1 = Instant::now();
     solver.solve_at_time(settings.dt, &flow::NoProgress)?;
-    let warm = t1.elapsed().as_secs_f64();
+    solver.solve_at_time(2.0 * settings.dt, &flow::NoProgress)?;
+    let warm = 0.5 * t1.elapsed().as_secs_f64();
     Ok((warm, cold, cells))
 }
 
@@ -95,7 +98,7 @@ fn flow_cost(case: &Case, indices: &[f64]) -> Result<StageCost> {
         })
     };
     let (w1, c1, n1) = time_positions(&settings, &quick(1.0))?;
-    let (w2, _, n2) = time_positions(&settings, &quick(1.5))?;
+    let (w2, _, n2) = time_positions(&settings, &quick(2.12))?;
     let exponent = ((w2 / w1).ln() / (n2 as f64 / n1 as f64).ln()).clamp(0.8, 2.0);
     let cells = flow_cells(&settings.geometry)?;
     let scale = (cells as f64 / n1 as f64).powf(exponent);
@@ -164,7 +167,7 @@ fn dem_cost(case: &Case) -> Result<StageCost> {
                 ..settings.aggregate
             },
         )?;
-        let s = bench::sd::dem_step_seconds(&agg.positions, sd::Parallelism::Sequential, 60)?;
+        let s = bench::sd::dem_step_seconds(&agg.positions, sd::Parallelism::Sequential, 300)?;
         if k > 0 {
             samples.push((n as f64, s));
         }
@@ -271,15 +274,8 @@ pub fn render(costs: &[StageCost], cores: usize) -> String {
     ));
     out.push_str("split across nodes like this one:\n");
     for nodes in [1usize, 2, 4, 8, 16, 32, 64] {
-        // The DEM needs no flow: it runs beside the flow and tracking.
-        let get = |s: &str| {
-            costs
-                .iter()
-                .find(|c| c.stage == s)
-                .map_or(0.0, |c| c.makespan(nodes, cores))
-        };
-        let flow_track = get("flow") + get("track");
-        let wall = flow_track.max(get("dem")) + get("pbe");
+        // Stage after stage, each spread over every node.
+        let wall: f64 = costs.iter().map(|c| c.makespan(nodes, cores)).sum();
         out.push_str(&format!("  {nodes:>3} nodes: {}\n", human(wall)));
     }
     out
