@@ -38,9 +38,11 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Run the whole study on a case (the built-in default case when none is given).
+    /// Run the whole study: flow, tracking, breakup frequencies, DEM campaign, population balance
+    /// (the built-in quick preset when no case is given).
     Run {
-        /// Case file (TOML); the built-in default case when omitted.
+        /// Case file (TOML), over the paper preset unless --preset says otherwise; the quick
+        /// preset when omitted.
         case: Option<PathBuf>,
         /// Output folder.
         #[arg(long, short, default_value = "dispmix-out")]
