@@ -150,18 +150,7 @@ pub(super) fn bench(quick: bool) -> Result<Report> {
 /// The tracking nodes of each zone of `mesh` (every face centre of the zone's cells: interior
 /// faces once, boundary edges, sliding-interface faces), in the zone frame.
 fn mesh_zones(mesh: &Mesh) -> Vec<TrackingZone> {
-    let mut zones: Vec<TrackingZone> = mesh
-        .zones
-        .iter()
-        .map(|z| TrackingZone {
-            name: z.name.clone(),
-            centre: z.centre,
-            omega: z.omega,
-            nodes: Vec::new(),
-            kind: Vec::new(),
-            tag: Vec::new(),
-        })
-        .collect();
+    let mut zones: Vec<TrackingZone> = crate::store::flow::empty_zones(mesh);
     for f in &mesh.faces {
         let z = mesh.cell_zone[f.owner];
         let (a, b) = (mesh.nodes[f.nodes[0]], mesh.nodes[f.nodes[1]]);

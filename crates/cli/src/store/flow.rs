@@ -231,21 +231,25 @@ pub struct TrackingMap {
     face_slot: Vec<Option<(usize, usize)>>,
 }
 
+/// One tracking zone per zone of `mesh` (name, centre, angular velocity), with no nodes yet.
+pub fn empty_zones(mesh: &Mesh) -> Vec<TrackingZone> {
+    mesh.zones
+        .iter()
+        .map(|z| TrackingZone {
+            name: z.name.clone(),
+            centre: z.centre,
+            omega: z.omega,
+            nodes: Vec::new(),
+            kind: Vec::new(),
+            tag: Vec::new(),
+        })
+        .collect()
+}
+
 impl TrackingMap {
     /// The node layout of `mesh`, from the solver's nodes of a first solution.
     pub fn new(mesh: &Mesh, first: &Solution) -> Result<Self> {
-        let mut zones: Vec<TrackingZone> = mesh
-            .zones
-            .iter()
-            .map(|z| TrackingZone {
-                name: z.name.clone(),
-                centre: z.centre,
-                omega: z.omega,
-                nodes: Vec::new(),
-                kind: Vec::new(),
-                tag: Vec::new(),
-            })
-            .collect();
+        let mut zones = empty_zones(mesh);
         let mut patch_zone = vec![0; mesh.patches.len()];
         for f in &mesh.faces {
             if let FaceKind::Boundary { patch } = f.kind {
