@@ -2,7 +2,6 @@
 
 use crate::contact::ContactParams;
 use crate::error::SdError;
-use crate::hydro::lubrication::TABLE_MAX_GAP;
 use crate::hydro::Parallelism;
 
 /// Relative size of the trace of [`ShearRamp::gradient`] accepted as incompressible (the same
@@ -92,16 +91,7 @@ impl DemParams {
                 "must be at least 1 (steps between far-field refreshes), got 0",
             ));
         }
-        let c = self.lubrication_cutoff;
-        if !(c > 2.0 && c <= 2.0 + TABLE_MAX_GAP) {
-            return Err(SdError::invalid(
-                "lubrication_cutoff",
-                format!(
-                    "must be in (2, {}] (centre distance over radius), got {c}",
-                    2.0 + TABLE_MAX_GAP
-                ),
-            ));
-        }
+        crate::hydro::grand_resistance::check_lubrication_cutoff(self.lubrication_cutoff)?;
         if !(self.max_overlap > 0.0 && self.max_overlap < 0.5) {
             return Err(SdError::invalid(
                 "max_overlap",

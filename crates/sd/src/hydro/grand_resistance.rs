@@ -98,16 +98,7 @@ impl Default for HydroParams {
 impl HydroParams {
     /// Checks every field, naming the first bad one.
     pub fn validate(&self) -> Result<(), SdError> {
-        let c = self.lubrication_cutoff;
-        if !(c > 2.0 && c <= 2.0 + TABLE_MAX_GAP) {
-            return Err(SdError::invalid(
-                "lubrication_cutoff",
-                format!(
-                    "must be in (2, {}] (centre distance over radius), got {c}",
-                    2.0 + TABLE_MAX_GAP
-                ),
-            ));
-        }
+        check_lubrication_cutoff(self.lubrication_cutoff)?;
         if !(self.min_gap > 0.0 && self.min_gap < 1.0) {
             return Err(SdError::invalid(
                 "min_gap",
@@ -667,6 +658,21 @@ fn symmetric_lower_matmul(
 fn dist(a: &[f64; 3], b: &[f64; 3]) -> f64 {
     let d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
     (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()
+}
+
+/// Checks a lubrication cutoff (centre distance over radius): in `(2, 2 + TABLE_MAX_GAP]`, where
+/// the tabulated resistance functions reach.
+pub(crate) fn check_lubrication_cutoff(c: f64) -> Result<(), SdError> {
+    if !(c > 2.0 && c <= 2.0 + TABLE_MAX_GAP) {
+        return Err(SdError::invalid(
+            "lubrication_cutoff",
+            format!(
+                "must be in (2, {}] (centre distance over radius), got {c}",
+                2.0 + TABLE_MAX_GAP
+            ),
+        ));
+    }
+    Ok(())
 }
 
 #[cfg(test)]
