@@ -34,8 +34,16 @@ fn row(case: String, solver: &str, seconds: f64, nsteps: Option<usize>, note: St
     }
 }
 
-/// Wall time per DEM step of a ramp too gentle to break anything, over `steps` steps (the far
-/// field refreshed every `far_field_refresh` = 10 steps, as in a campaign run).
+/// Stress at which the per-step time is measured, Pa: the order of the critical stresses of the
+/// campaign (the paper's Fig. 8), where the agglomerate turns and restructures.
+const BENCH_STRESS: f64 = 5e4;
+
+/// Wall time per DEM step in a campaign's steady state, over `steps` steps (rounded up to whole
+/// far-field refresh periods, 10 steps, so that every measured step carries its share of a
+/// refresh) after an untimed warm-up of two periods (the first pair search, refresh and
+/// factorisation, buffers touched for the first time, the contacts settling into their JKR
+/// overlap). A run of a campaign lasts 1e4 to 1e5 steps, so its start-up is negligible there; timed
+/// from the first step, a run of a few hundred steps at N = 48 counted it into every step.
 pub(crate) fn dem_step_seconds(
     x: &[[f64; 3]],
     parallelism: Parallelism,
@@ -45,15 +53,25 @@ pub(crate) fn dem_step_seconds(
         parallelism,
         ..DemParams::default()
     };
+    let period = params.far_field_refresh;
+    let warm_up = 2 * period;
+    let timed = steps.max(1).div_ceil(period) * period;
     let ramp = ShearRamp {
+        initial_stress: BENCH_STRESS,
         stress_rate: 1e3,
-        max_time: steps as f64 * params.dt * (1.0 - 1e-9),
-        record_every: steps.max(1),
+        max_time: (warm_up + timed) as f64 * params.dt * (1.0 - 1e-9),
+        record_every: warm_up,
         ..ShearRamp::default()
     };
-    let started = std::time::Instant::now();
-    let r = simulate_breakup(x, &params, &ramp, &mut |_| ControlFlow::Continue(()))?;
-    Ok(started.elapsed().as_secs_f64() / r.steps.max(1) as f64)
+    let mut started = None;
+    let r = simulate_breakup(x, &params, &ramp, &mut |p| {
+        if p.step == warm_up {
+            started = Some(std::time::Instant::now());
+        }
+        ControlFlow::Continue(())
+    })?;
+    let started = started.context("the warm-up did not complete")?;
+    Ok(started.elapsed().as_secs_f64() / (r.steps - warm_up).max(1) as f64)
 }
 
 /// The grand resistance matrix (11N x 11N, column-major) of an agglomerate.

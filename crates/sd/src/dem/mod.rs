@@ -24,10 +24,14 @@
 //! One step from `t_n` to `t_n + dt`, positions `x_n`, springs `xi_n`, loads `F_n`, `T_n`
 //! (computed at `x_n`):
 //!
-//! 1. the grand resistance matrix at `x_n`: lubrication and factorisation every step, the far
-//!    field every [`DemParams::far_field_refresh`] steps (reused in between: the agglomerate
-//!    moves by a strain of about `gdot dt` per step, so the far field drifts slowly; its error
-//!    is measured by a test against a refresh every step);
+//! 1. the grand resistance matrix at `x_n`: every [`DemParams::far_field_refresh`] steps
+//!    recomputed whole (far field, lubrication) and its `6N x 6N` block factorised; in between
+//!    the far field of the last refresh turned with the agglomerate's best-fit rotation, the
+//!    lubrication rebuilt exactly, and the system solved by conjugate gradients preconditioned
+//!    with the last factorisation, to [`DemParams::solve_tolerance`]
+//!    ([`crate::hydro::GrandResistance::follow`]; the agglomerate turns by a strain of about
+//!    `gdot dt` per step and deforms far less, so the far field drifts slowly; its error is
+//!    measured by a test against a refresh every step);
 //! 2. velocities `U_n`, `Omega_n` from the mobility problem with `F_n`, `T_n` and the gradient
 //!    at `t_n`;
 //! 3. `x_{n+1} = x_n + U_n dt`;

@@ -21,10 +21,17 @@ pub struct DemParams {
     pub viscosity: f64,
     /// Time step of the explicit Euler integration, s (default 1e-5, the paper's Table 2).
     pub dt: f64,
-    /// The far-field part of the grand resistance matrix is recomputed every this many steps
-    /// and reused in between (default 10, as in Townsend's SD); the lubrication part and the
-    /// factorisation are redone every step. 1 refreshes everything every step.
+    /// The grand resistance matrix is recomputed and factorised every this many steps (default
+    /// 10, as in Townsend's SD). In between, the far field of the last refresh is turned with
+    /// the agglomerate's best-fit rotation, the lubrication is rebuilt exactly every step, and
+    /// the system is solved by conjugate gradients preconditioned with the last factorisation
+    /// ([`crate::hydro::GrandResistance::follow`]). 1 refreshes and factorises every step.
     pub far_field_refresh: usize,
+    /// Relative residual to which the conjugate-gradient solves between refreshes are converged
+    /// (default 1e-8; in (0, 0.1]). A solve that does not converge in
+    /// [`crate::hydro::grand_resistance::MAX_ITERATIONS`] iterations is redone after a full
+    /// refresh.
+    pub solve_tolerance: f64,
     /// Centre distance over radius below which a pair gets the lubrication correction
     /// `R_2B,exact - R_2B,inf` (default 4; in (2, 6]).
     pub lubrication_cutoff: f64,
@@ -48,6 +55,7 @@ impl Default for DemParams {
             viscosity: 1e3,
             dt: 1e-5,
             far_field_refresh: 10,
+            solve_tolerance: 1e-8,
             lubrication_cutoff: 4.0,
             max_overlap: 0.02,
             initial_contact_gap: 1e-6,
@@ -89,6 +97,15 @@ impl DemParams {
             return Err(SdError::invalid(
                 "far_field_refresh",
                 "must be at least 1 (steps between far-field refreshes), got 0",
+            ));
+        }
+        if !(self.solve_tolerance > 0.0 && self.solve_tolerance <= 0.1) {
+            return Err(SdError::invalid(
+                "solve_tolerance",
+                format!(
+                    "must be in (0, 0.1] (relative residual), got {}",
+                    self.solve_tolerance
+                ),
             ));
         }
         crate::hydro::grand_resistance::check_lubrication_cutoff(self.lubrication_cutoff)?;

@@ -42,6 +42,8 @@ pub(crate) struct DemState {
     cells: CellList,
     steps: usize,
     far_field_refresh: usize,
+    solve_tolerance: f64,
+    /// Full refreshes, on schedule and after a conjugate-gradient solve that did not converge.
     pub far_field_refreshes: usize,
 }
 
@@ -109,6 +111,7 @@ impl DemState {
             cells: CellList::new(reach),
             steps: 0,
             far_field_refresh: params.far_field_refresh,
+            solve_tolerance: params.solve_tolerance,
             far_field_refreshes: 0,
         };
         state.contact_loads(false)?;
@@ -221,28 +224,42 @@ impl DemState {
         Ok(counts)
     }
 
+    /// The engine at the present positions: a full refresh (far field, lubrication,
+    /// factorisation) or the rotating-frame update between refreshes.
+    fn update_engine(&mut self, refresh: bool) -> Result<(), SdError> {
+        let r = if refresh {
+            self.engine.update(&self.x, true)
+        } else {
+            self.engine.follow(&self.x, self.solve_tolerance)
+        };
+        match r {
+            Ok(_) => {
+                self.far_field_refreshes += refresh as usize;
+                Ok(())
+            }
+            Err(SdError::Overlap {
+                i, j, gap_over_a, ..
+            }) => Err(self.diverged(format!(
+                "spheres {i} and {j} overlap by {:.3e} radii, beyond max_overlap = {}",
+                -gap_over_a, self.max_overlap
+            ))),
+            Err(e) => Err(e),
+        }
+    }
+
     /// One explicit Euler step in the flow `grad_u` (1/s): hydrodynamics at the present
     /// positions, velocities, new positions, then the bonds and loads there.
     pub fn step(&mut self, grad_u: &[[f64; 3]; 3]) -> Result<StepCounts, SdError> {
         let refresh = self.steps % self.far_field_refresh == 0;
         let n = self.n;
-        match self.engine.update(&self.x, refresh) {
-            Ok(_) => {}
-            Err(SdError::Overlap {
-                i, j, gap_over_a, ..
-            }) => {
-                return Err(self.diverged(format!(
-                    "spheres {i} and {j} overlap by {:.3e} radii, beyond max_overlap = {}",
-                    -gap_over_a, self.max_overlap
-                )))
-            }
-            Err(e) => return Err(e),
-        }
-        if refresh {
-            self.far_field_refreshes += 1;
-        }
+        self.update_engine(refresh)?;
         let (e, omega_inf) = decompose_gradient(grad_u)?;
         self.engine.solve(&self.ft, &e, &mut self.rel, None)?;
+        if !self.engine.last_solve().converged {
+            // A deformation the rotated factor no longer preconditions well: refresh now.
+            self.update_engine(true)?;
+            self.engine.solve(&self.ft, &e, &mut self.rel, None)?;
+        }
         for alpha in 0..n {
             let xa = self.x[alpha];
             for c in 0..3 {

@@ -342,7 +342,10 @@ fn critical_stress_converges_as_the_ramp_slope_halves() {
 #[test]
 #[cfg_attr(debug_assertions, ignore)]
 fn far_field_reuse_error_is_small_against_a_refresh_every_step() {
-    // A stretch of ramp at stresses where the contacts slip (restructuring), N = 24.
+    // A stretch of ramp at stresses where the contacts slip (restructuring), N = 24: the
+    // default scheme (a full refresh every K steps; in between the far field turned with the
+    // agglomerate, the lubrication exact, conjugate gradients preconditioned by the last
+    // factorisation) against a full refresh and factorisation every step.
     let x = small_agglomerate(24, 3);
     let ramp = ShearRamp {
         initial_stress: 5e4,
@@ -359,9 +362,7 @@ fn far_field_reuse_error_is_small_against_a_refresh_every_step() {
         (r.snapshots.last().unwrap().positions.clone(), r)
     };
     let (x1, r1) = end(1);
-    let (x10, r10) = end(10);
     assert_eq!(r1.far_field_refreshes, 3000);
-    assert_eq!(r10.far_field_refreshes, 300);
     let c0 = crate::aggregate::centre_of_mass(&x);
     let moved = x1
         .iter()
@@ -373,18 +374,63 @@ fn far_field_reuse_error_is_small_against_a_refresh_every_step() {
                 .sqrt()
         })
         .fold(0.0, f64::max);
-    let err = x1
-        .iter()
-        .zip(&x10)
-        .map(|(p, q)| (0..3).map(|c| (p[c] - q[c]).powi(2)).sum::<f64>().sqrt())
-        .fold(0.0, f64::max);
-    println!(
-        "far field every 10 steps vs every step over 3000 steps: largest position difference \
-         {err:.3e} a, largest displacement {moved:.3e} a, ratio {:.3e}; slips {} vs {}",
-        err / moved,
-        r1.plastic_slips,
-        r10.plastic_slips
-    );
-    assert_eq!(r1.fragments_final, r10.fragments_final);
-    assert!(err < 1e-2 * moved, "{err} vs {moved}");
+    for (k, bound) in [(10, 1e-3), (20, 2e-3)] {
+        let (xk, rk) = end(k);
+        // Refreshes on schedule; a solve that fails to converge would add one.
+        assert_eq!(rk.far_field_refreshes, 3000 / k, "K = {k}");
+        let err = x1
+            .iter()
+            .zip(&xk)
+            .map(|(p, q)| (0..3).map(|c| (p[c] - q[c]).powi(2)).sum::<f64>().sqrt())
+            .fold(0.0, f64::max);
+        println!(
+            "refresh every {k} steps vs every step over 3000 steps: largest position difference \
+             {err:.3e} a, largest displacement {moved:.3e} a, ratio {:.3e}; slips {} vs {}; \
+             fragments {:?} vs {:?}",
+            err / moved,
+            r1.plastic_slips,
+            rk.plastic_slips,
+            r1.fragments_final,
+            rk.fragments_final
+        );
+        assert_eq!(r1.fragments_final, rk.fragments_final, "K = {k}");
+        assert!(err < bound * moved, "K = {k}: {err} vs {moved}");
+    }
+}
+
+#[test]
+#[cfg_attr(debug_assertions, ignore)]
+fn breakup_matches_a_refresh_every_step() {
+    // Through a breakup and a hold: the default scheme (refresh every 10 steps, the rotating
+    // frame in between) and a full refresh every step break at the same stress to 1e-3 and into
+    // the same fragments (measured: 131 760 vs 131 780 Pa on N = 12, 88 320 vs 88 360 Pa on
+    // N = 24, i.e. two and four steps apart).
+    for (n, seed, s0) in [(12usize, 0u64, 1.2e5), (24, 3, 5e4)] {
+        let x = small_agglomerate(n, seed);
+        let ramp = ShearRamp {
+            initial_stress: s0,
+            stress_rate: 1e6,
+            hold_steps_stable: 2000,
+            max_time: 0.3,
+            ..ShearRamp::default()
+        };
+        let run = |k: usize| {
+            let p = DemParams {
+                far_field_refresh: k,
+                ..DemParams::default()
+            };
+            simulate_breakup(&x, &p, &ramp, &mut never).unwrap()
+        };
+        let (r1, r10) = (run(1), run(10));
+        let (s1, s10) = (r1.critical_stress.unwrap(), r10.critical_stress.unwrap());
+        println!(
+            "N = {n}: sigma_cr {s1} (every step) vs {s10} (every 10), fragments {:?} -> {:?} vs \
+             {:?} -> {:?}",
+            r1.fragments_first, r1.fragments_final, r10.fragments_first, r10.fragments_final
+        );
+        assert!((s1 - s10).abs() <= 1e-3 * s1, "N = {n}: {s1} vs {s10}");
+        assert_eq!(r1.fragments_first, r10.fragments_first, "N = {n}");
+        assert_eq!(r1.fragments_final, r10.fragments_final, "N = {n}");
+        assert!(r1.equilibrium && r10.equilibrium, "N = {n}");
+    }
 }

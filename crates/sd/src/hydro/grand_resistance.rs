@@ -19,7 +19,12 @@
 //! recomputes the far-field resistance and [`GrandResistance::refresh_lubrication`] rebuilds the
 //! pair corrections at new positions on top of it and refactorises `R_FU` (a `6N x 6N` dense
 //! Cholesky, faer). All buffers are allocated once, in [`GrandResistance::new`]; the updates and
-//! solves allocate nothing.
+//! solves allocate nothing (beyond the growth of the pair lists).
+//!
+//! Between two factorisations [`GrandResistance::follow`] moves the engine without a new one:
+//! the far field of the last refresh is turned with the agglomerate's best-fit rotation, the
+//! lubrication rebuilt exactly in that frame, and [`GrandResistance::solve`] solves by
+//! conjugate gradients preconditioned with the stored factor ([`follow`]: the derivation).
 //!
 //! The far field is never inverted whole. With `M_inf = [[A, B], [B^T, C]]` (`A`: rigid-body
 //! unknowns, `6N`; `C`: strains, `5N`), `C = L_C L_C^T` and `Z = L_C^-1 B^T`,
@@ -40,12 +45,15 @@
 use super::far_field;
 use super::lubrication::{LubricationTable, TABLE_MAX_GAP};
 use super::two_sphere::{PairMatrix, PAIR_DIM};
+
+pub mod follow;
 use crate::error::SdError;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::llt::factor::{cholesky_in_place, cholesky_in_place_scratch};
 use faer::linalg::matmul::triangular::BlockStructure;
 use faer::reborrow::*;
 use faer::{Accum, MatMut, MatRef, Par};
+pub use follow::{SolveInfo, MAX_ITERATIONS};
 
 /// How the assembly and the dense factorisations run.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -181,6 +189,8 @@ pub struct GrandResistance {
     stack: MemBuffer,
     has_far_field: bool,
     has_lubrication: bool,
+    /// The rotating-frame iterative mode between factorisations ([`GrandResistance::follow`]).
+    follow: follow::Follow,
 }
 
 impl GrandResistance {
@@ -212,6 +222,7 @@ impl GrandResistance {
             stack: MemBuffer::new(req),
             has_far_field: false,
             has_lubrication: false,
+            follow: follow::Follow::new(n),
         })
     }
 
@@ -374,6 +385,7 @@ impl GrandResistance {
         );
         self.has_far_field = true;
         self.has_lubrication = false;
+        self.follow.set_reference(x);
         Ok(())
     }
 
@@ -390,34 +402,7 @@ impl GrandResistance {
         let n = self.n;
         let dim = 11 * n;
         let n6 = 6 * n;
-        let cutoff2 = self.params.lubrication_cutoff * self.params.lubrication_cutoff;
-        let table = self.table;
-        let floor = self.params.min_gap;
-        // Reuse the pair slots: overwrite in place, grow only when the count rises.
-        let mut count = 0;
-        for i in 0..n {
-            for j in (i + 1)..n {
-                let r = [x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]];
-                let r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-                if r2 >= cutoff2 {
-                    continue;
-                }
-                let s = r2.sqrt();
-                let d = [r[0] / s, r[1] / s, r[2] / s];
-                let xi = (s - 2.0).max(floor);
-                let m = table.correction_matrix(xi, d);
-                if count < self.pairs.len() {
-                    let slot = &mut self.pairs[count];
-                    slot.i = i;
-                    slot.j = j;
-                    slot.m = m;
-                } else {
-                    self.pairs.push(LubricatedPair { i, j, m });
-                }
-                count += 1;
-            }
-        }
-        self.pairs.truncate(count);
+        let count = self.build_pairs(x);
         // R_FU = far-field block + pair blocks (lower triangles suffice).
         for col in 0..n6 {
             let src = &self.work[col * dim + col..col * dim + n6];
@@ -449,12 +434,48 @@ impl GrandResistance {
             }
         })?;
         self.has_lubrication = true;
+        self.follow.set_factor_pairs(&self.pairs);
         Ok(UpdateInfo {
             far_field_refreshed: false,
             lubricated_pairs: count,
             min_gap,
             closest_pair: closest,
         })
+    }
+
+    /// The lubricated pairs at positions `x` (units of the radius) into `self.pairs`, reusing
+    /// the slots; returns their count.
+    fn build_pairs(&mut self, x: &[[f64; 3]]) -> usize {
+        let n = self.n;
+        let cutoff2 = self.params.lubrication_cutoff * self.params.lubrication_cutoff;
+        let table = self.table;
+        let floor = self.params.min_gap;
+        // Reuse the pair slots: overwrite in place, grow only when the count rises.
+        let mut count = 0;
+        for i in 0..n {
+            for j in (i + 1)..n {
+                let r = [x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]];
+                let r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+                if r2 >= cutoff2 {
+                    continue;
+                }
+                let s = r2.sqrt();
+                let d = [r[0] / s, r[1] / s, r[2] / s];
+                let xi = (s - 2.0).max(floor);
+                let m = table.correction_matrix(xi, d);
+                if count < self.pairs.len() {
+                    let slot = &mut self.pairs[count];
+                    slot.i = i;
+                    slot.j = j;
+                    slot.m = m;
+                } else {
+                    self.pairs.push(LubricatedPair { i, j, m });
+                }
+                count += 1;
+            }
+        }
+        self.pairs.truncate(count);
+        count
     }
 
     /// Moves the spheres to `x` (units of the radius): recomputes the far field if
@@ -479,6 +500,10 @@ impl GrandResistance {
     /// `6 alpha`, force then torque), `e` the strain rate `E_inf` on the strain basis. Writes
     /// `X = (U - U_inf, Omega - Omega_inf)` into `x_out` (`6N`) and, when given, the hydrodynamic
     /// stresslets into `s_out` (`5N`, basis components).
+    ///
+    /// After [`GrandResistance::update`] the solve is direct (the Cholesky factor of `R_FU`);
+    /// after [`GrandResistance::follow`] it is the preconditioned conjugate-gradient solve of
+    /// the rotating frame, whose outcome [`GrandResistance::last_solve`] reports.
     pub fn solve(
         &mut self,
         ft: &[f64],
@@ -492,16 +517,41 @@ impl GrandResistance {
                 "update must run before solve",
             ));
         }
-        let n = self.n;
-        let (dim, n6, n5) = (11 * n, 6 * n, 5 * n);
-        let par = self.params.parallelism.faer();
+        let n6 = 6 * self.n;
         assert_eq!(ft.len(), n6, "force/torque vector length");
         assert_eq!(x_out.len(), n6, "velocity vector length");
+        if let Some(s) = &s_out {
+            assert_eq!(s.len(), 5 * self.n, "stresslet vector length");
+        }
+        if self.follow.active {
+            self.solve_following(ft, e, x_out, s_out);
+            return Ok(());
+        }
         // Right-hand side F_ext + R_FE E.
         x_out.copy_from_slice(ft);
+        self.add_strain_forcing(e, x_out);
+        let par = self.params.parallelism.faer();
+        let l = MatRef::from_column_major_slice(&self.r_fu, n6, n6);
+        let rhs = MatMut::from_column_major_slice_mut(x_out, n6, 1);
+        faer::linalg::cholesky::llt::solve::solve_in_place(
+            l,
+            rhs,
+            par,
+            MemStack::new(&mut self.stack),
+        );
+        self.follow.direct_solve(x_out);
+        if let Some(s) = s_out {
+            self.stresslets_into(x_out, e, s);
+        }
+        Ok(())
+    }
+
+    /// `rhs += R_FE E` for the strain `e` shared by all spheres (far field and pairs).
+    fn add_strain_forcing(&self, e: &[f64; 5], rhs: &mut [f64]) {
+        let n6 = 6 * self.n;
         for (a, &ea) in e.iter().enumerate() {
             if ea != 0.0 {
-                for (xo, w) in x_out.iter_mut().zip(&self.w_inf[a * n6..(a + 1) * n6]) {
+                for (xo, w) in rhs.iter_mut().zip(&self.w_inf[a * n6..(a + 1) * n6]) {
                     *xo += w * ea;
                 }
             }
@@ -512,49 +562,45 @@ impl GrandResistance {
                 for lc in 12..PAIR_DIM {
                     acc += p.m[lr][lc] * e[(lc - 12) % 5];
                 }
-                x_out[pair_rigid(p.i, p.j, lr)] += acc;
+                rhs[pair_rigid(p.i, p.j, lr)] += acc;
             }
         }
-        let l = MatRef::from_column_major_slice(&self.r_fu, n6, n6);
-        let rhs = MatMut::from_column_major_slice_mut(x_out, n6, 1);
-        faer::linalg::cholesky::llt::solve::solve_in_place(
-            l,
-            rhs,
+    }
+
+    /// The stresslets `S = -R_SU X + R_SE E` of the solution `x` (`6N`) in the strain `e`, into
+    /// `s` (`5N`), with the stored far field and pairs.
+    fn stresslets_into(&mut self, x: &[f64], e: &[f64; 5], s: &mut [f64]) {
+        let n = self.n;
+        let (dim, n6, n5) = (11 * n, 6 * n, 5 * n);
+        let par = self.params.parallelism.faer();
+        // -R_SU X = L_C^-T Z (R_FU X) for the far field.
+        let m = MatRef::from_column_major_slice(&self.work, dim, dim);
+        let (r_fu_inf, _, z, l_c) = m.split_at(n6, n6);
+        let xv = MatRef::from_column_major_slice(x, n6, 1);
+        let mut y = MatMut::from_column_major_slice_mut(&mut self.y, n6, 1);
+        symmetric_lower_matmul(r_fu_inf, xv, y.rb_mut(), 1.0);
+        let mut zy = MatMut::from_column_major_slice_mut(&mut self.z, n5, 1);
+        faer::linalg::matmul::matmul(zy.rb_mut(), Accum::Replace, z, y.rb(), 1.0, par);
+        faer::linalg::triangular_solve::solve_upper_triangular_in_place(
+            l_c.transpose(),
+            zy.rb_mut(),
             par,
-            MemStack::new(&mut self.stack),
         );
-        if let Some(s) = s_out {
-            assert_eq!(s.len(), n5, "stresslet vector length");
-            // S = -R_SU X + R_SE E with -R_SU X = L_C^-T Z (R_FU X) for the far field.
-            let m = MatRef::from_column_major_slice(&self.work, dim, dim);
-            let (r_fu_inf, _, z, l_c) = m.split_at(n6, n6);
-            let xv = MatRef::from_column_major_slice(x_out, n6, 1);
-            let mut y = MatMut::from_column_major_slice_mut(&mut self.y, n6, 1);
-            symmetric_lower_matmul(r_fu_inf, xv, y.rb_mut(), 1.0);
-            let mut zy = MatMut::from_column_major_slice_mut(&mut self.z, n5, 1);
-            faer::linalg::matmul::matmul(zy.rb_mut(), Accum::Replace, z, y.rb(), 1.0, par);
-            faer::linalg::triangular_solve::solve_upper_triangular_in_place(
-                l_c.transpose(),
-                zy.rb_mut(),
-                par,
-            );
-            for (c, sc) in s.iter_mut().enumerate() {
-                *sc = self.z[c] + (0..5).map(|a| self.v_inf[a * n5 + c] * e[a]).sum::<f64>();
-            }
-            for p in &self.pairs {
-                for lr in 12..PAIR_DIM {
-                    let mut acc = 0.0;
-                    for lc in 0..12 {
-                        acc -= p.m[lr][lc] * x_out[pair_rigid(p.i, p.j, lc)];
-                    }
-                    for lc in 12..PAIR_DIM {
-                        acc += p.m[lr][lc] * e[(lc - 12) % 5];
-                    }
-                    s[pair_strain(p.i, p.j, lr)] += acc;
+        for (c, sc) in s.iter_mut().enumerate() {
+            *sc = self.z[c] + (0..5).map(|a| self.v_inf[a * n5 + c] * e[a]).sum::<f64>();
+        }
+        for p in &self.pairs {
+            for lr in 12..PAIR_DIM {
+                let mut acc = 0.0;
+                for lc in 0..12 {
+                    acc -= p.m[lr][lc] * x[pair_rigid(p.i, p.j, lc)];
                 }
+                for lc in 12..PAIR_DIM {
+                    acc += p.m[lr][lc] * e[(lc - 12) % 5];
+                }
+                s[pair_strain(p.i, p.j, lr)] += acc;
             }
         }
-        Ok(())
     }
 
     /// The full symmetric `11N x 11N` grand resistance matrix, column-major (allocates and costs

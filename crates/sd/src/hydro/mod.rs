@@ -28,7 +28,9 @@
 //! - [`far_field`]: `M_inf` (Rotne-Prager with the stresslet couplings and Faxen terms).
 //! - [`lubrication`]: the tabulated pair correction `R_2B,exact - R_2B,inf`, its cutoff.
 //! - [`grand_resistance`]: `R`, its factorisation, far-field and lubrication refreshed
-//!   separately, buffers reused across time steps.
+//!   separately, buffers reused across time steps; between factorisations the rotating-frame
+//!   mode (`GrandResistance::follow`: far field turned with the agglomerate, lubrication exact,
+//!   conjugate gradients preconditioned by the last factor).
 //! - [`mobility_problem`]: the physical-units API (`solve_mobility`, `StokesianSystem`).
 //!
 //! # Conventions
