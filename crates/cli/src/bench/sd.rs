@@ -3,6 +3,9 @@
 //! <= 0.1 s at N = 384 on two), and faer's dense Cholesky of the grand resistance matrix
 //! (n = 11N) beside LAPACK's dpotrf through scipy (OpenBLAS) on the same matrices in the same run.
 //!
+//! `DISPMIX_BENCH_SD_REFRESH=K` times the DEM steps with a full refresh every `K` steps instead
+//! of the default 10 (the trade-off of `dem.far_field_refresh`, docs/dem.md).
+//!
 //! Sizes: `--quick` measures N <= 48, the default N <= 192; `DISPMIX_BENCH_SD_MAX_N=384` adds
 //! the largest (a 4224 x 4224 matrix: some seconds per factorisation in Python's copy, and 230 MB
 //! per DEM system).
@@ -49,10 +52,38 @@ pub(crate) fn dem_step_seconds(
     parallelism: Parallelism,
     steps: usize,
 ) -> Result<f64> {
-    let params = DemParams {
+    Ok(dem_step_times(x, parallelism, steps)?.0)
+}
+
+/// CPU time of this process (all threads, user and system), s.
+fn process_cpu_seconds() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime writes one timespec through a valid pointer.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut ts) };
+    if rc == 0 {
+        ts.tv_sec as f64 + 1e-9 * ts.tv_nsec as f64
+    } else {
+        f64::NAN
+    }
+}
+
+/// [`dem_step_seconds`] and the process CPU time per step over the same steps (summed over
+/// threads; on a shared machine it is inflated far less than the wall time).
+fn dem_step_times(x: &[[f64; 3]], parallelism: Parallelism, steps: usize) -> Result<(f64, f64)> {
+    let mut params = DemParams {
         parallelism,
         ..DemParams::default()
     };
+    if let Some(k) = std::env::var("DISPMIX_BENCH_SD_REFRESH")
+        .ok()
+        .and_then(|v| v.parse().ok())
+    {
+        params.far_field_refresh = k;
+    }
+    params.validate()?;
     let period = params.far_field_refresh;
     let warm_up = 2 * period;
     let timed = steps.max(1).div_ceil(period) * period;
@@ -66,12 +97,16 @@ pub(crate) fn dem_step_seconds(
     let mut started = None;
     let r = simulate_breakup(x, &params, &ramp, &mut |p| {
         if p.step == warm_up {
-            started = Some(std::time::Instant::now());
+            started = Some((std::time::Instant::now(), process_cpu_seconds()));
         }
         ControlFlow::Continue(())
     })?;
-    let started = started.context("the warm-up did not complete")?;
-    Ok(started.elapsed().as_secs_f64() / (r.steps - warm_up).max(1) as f64)
+    let (wall, cpu) = started.context("the warm-up did not complete")?;
+    let m = (r.steps - warm_up).max(1) as f64;
+    Ok((
+        wall.elapsed().as_secs_f64() / m,
+        (process_cpu_seconds() - cpu) / m,
+    ))
 }
 
 /// The grand resistance matrix (11N x 11N, column-major) of an agglomerate.
@@ -144,7 +179,7 @@ pub(super) fn bench(quick: bool) -> Result<Report> {
             20
         };
         let steps = if quick { steps / 4 } else { steps };
-        let t1 = dem_step_seconds(x, Parallelism::Sequential, steps)?;
+        let (t1, c1) = dem_step_times(x, Parallelism::Sequential, steps)?;
         let paper = 9.8e-3 * (n as f64 / 48.0).powi(2);
         rows.push(row(
             format!("DEM step N={n}"),
@@ -152,21 +187,23 @@ pub(super) fn bench(quick: bool) -> Result<Report> {
             t1,
             Some(steps),
             format!(
-                "paper 9.8 ms at N=48 (~N^2: {:.3} ms here): {:.1}x{}",
+                "CPU {:.3} ms/step; paper 9.8 ms at N=48 (~N^2: {:.3} ms here): {:.1}x{}",
+                c1 * 1e3,
                 paper * 1e3,
                 paper / t1,
                 if n == 48 { "; target <= 1 ms" } else { "" }
             ),
         ));
         if n >= 96 {
-            let t2 = dem_step_seconds(x, Parallelism::Rayon, steps)?;
+            let (t2, c2) = dem_step_times(x, Parallelism::Rayon, steps)?;
             rows.push(row(
                 format!("DEM step N={n}"),
                 &format!("dispmix rayon ({})", rayon::current_num_threads()),
                 t2,
                 Some(steps),
                 format!(
-                    "{:.2}x vs 1 thread{}",
+                    "CPU {:.3} ms/step (all threads); {:.2}x vs 1 thread{}",
+                    c2 * 1e3,
                     t1 / t2,
                     if n == 384 { "; target <= 0.1 s" } else { "" }
                 ),
