@@ -117,7 +117,9 @@ def simulate_breakup(
     initial_stress : float, Pa
     dt : float, s
     far_field_refresh : int
-        The far-field hydrodynamics is recomputed every this many steps.
+        The grand resistance matrix is recomputed and factorised every this many steps; in
+        between, the far field is turned with the agglomerate and the system solved by
+        preconditioned conjugate gradients (docs/dem.md).
     hold_steps_stable, max_time, record_every
         Protocol: see above; history rows every ``record_every`` steps.
     gradient : (3, 3) array, optional

@@ -28,7 +28,8 @@ pub struct DemSection {
     pub viscosity: f64,
     /// Time step of the explicit Euler integration, s (default 1e-5).
     pub dt: f64,
-    /// Steps between far-field refreshes of the grand resistance matrix (default 10), >= 1.
+    /// Steps between full refreshes (far field and factorisation) of the grand resistance
+    /// matrix (default 10), >= 1; in between the rotating-frame update (docs/dem.md).
     pub far_field_refresh: usize,
     /// Imposed flow shape: "simple-shear" (default, u_x = gdot y) or "planar-elongation"
     /// (u_x = gdot x / 2, u_y = -gdot y / 2).
