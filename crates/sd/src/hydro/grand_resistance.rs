@@ -605,7 +605,8 @@ impl GrandResistance {
 
     /// The full symmetric `11N x 11N` grand resistance matrix, column-major (allocates and costs
     /// `O(N^3)`; for inspection and tests): the far-field blocks from the stored factors, plus
-    /// the pair corrections.
+    /// the pair corrections. After [`GrandResistance::follow`] it is the matrix of the rotating
+    /// frame (positions turned back by [`GrandResistance::frame_rotation`]).
     pub fn dense_matrix(&self) -> Vec<f64> {
         use faer::linalg::solvers::Solve;
         let n = self.n;

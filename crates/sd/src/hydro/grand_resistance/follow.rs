@@ -560,10 +560,17 @@ mod tests {
         let mut g = GrandResistance::new(n, params()).expect("engine");
         g.update(&x, true).expect("update");
         g.follow(&turned, 1e-12).expect("follow");
+        let found = g.frame_rotation();
+        for i in 0..3 {
+            for j in 0..3 {
+                assert!((found[i][j] - q[i][j]).abs() < 1e-12, "{found:?} vs {q:?}");
+            }
+        }
         let mut v = vec![0.0; 6 * n];
         let mut s = vec![0.0; 5 * n];
         g.solve(&ft, &e, &mut v, Some(&mut s)).expect("solve");
         let info = g.last_solve();
+        println!("rigid turn: {info:?}");
         assert!(info.converged, "{info:?}");
         assert!(rel_diff(&v, &want_v) < 1e-10, "{}", rel_diff(&v, &want_v));
         assert!(rel_diff(&s, &want_s) < 1e-10, "{}", rel_diff(&s, &want_s));
@@ -592,6 +599,7 @@ mod tests {
         let mut v = vec![0.0; 6 * n];
         g.solve(&ft, &e, &mut v, None).expect("solve");
         let info = g.last_solve();
+        println!("deformed: {info:?}");
         assert!(info.converged && info.iterations > 1, "{info:?}");
         let (want_v, _) = solve_direct(&turned, &ft, &e);
         assert!(
