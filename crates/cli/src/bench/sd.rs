@@ -55,6 +55,17 @@ pub(crate) fn dem_step_seconds(
     Ok(dem_step_times(x, parallelism, steps)?.0)
 }
 
+/// Steps between full refreshes of the timed DEM runs: `DISPMIX_BENCH_SD_REFRESH`, else the
+/// default 10.
+fn refresh_interval() -> Result<usize> {
+    match std::env::var("DISPMIX_BENCH_SD_REFRESH") {
+        Ok(v) => v.parse().ok().filter(|&k: &usize| k >= 1).with_context(|| {
+            format!("DISPMIX_BENCH_SD_REFRESH must be an integer >= 1, got {v:?}")
+        }),
+        Err(_) => Ok(DemParams::default().far_field_refresh),
+    }
+}
+
 /// CPU time of this process (all threads, user and system), s.
 fn process_cpu_seconds() -> f64 {
     let mut ts = libc::timespec {
@@ -73,16 +84,11 @@ fn process_cpu_seconds() -> f64 {
 /// [`dem_step_seconds`] and the process CPU time per step over the same steps (summed over
 /// threads; on a shared machine it is inflated far less than the wall time).
 fn dem_step_times(x: &[[f64; 3]], parallelism: Parallelism, steps: usize) -> Result<(f64, f64)> {
-    let mut params = DemParams {
+    let params = DemParams {
         parallelism,
+        far_field_refresh: refresh_interval()?,
         ..DemParams::default()
     };
-    if let Some(k) = std::env::var("DISPMIX_BENCH_SD_REFRESH")
-        .ok()
-        .and_then(|v| v.parse().ok())
-    {
-        params.far_field_refresh = k;
-    }
     params.validate()?;
     let period = params.far_field_refresh;
     let warm_up = 2 * period;
@@ -279,11 +285,12 @@ pub(super) fn bench(quick: bool) -> Result<Report> {
         stage: "sd".into(),
         // A shared machine inflates every time: say how loaded it was.
         machine: format!(
-            "{}, load average {}",
+            "{}, load average {}; DEM: full refresh every {} steps",
             super::machine(),
             std::fs::read_to_string("/proc/loadavg")
                 .map(|l| l.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
-                .unwrap_or_else(|_| "unknown".into())
+                .unwrap_or_else(|_| "unknown".into()),
+            refresh_interval()?
         ),
         rows,
     })
