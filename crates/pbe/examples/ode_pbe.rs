@@ -7,7 +7,9 @@
 //! CARGO_TARGET_DIR=target-ode cargo run --release -p dispmix-pbe --example ode_pbe [-- max_order]
 //! ```
 //!
-//! Environment: `REPS` runs of the P = 100 case (default 20; P = 100 000 runs 3 times),
+//! Environment: `CHORD` times the default method (the chord iteration of `pbe::solve` with
+//! `Method::Adams`) instead of functional iteration; `REPS` runs of the P = 100 case (default 20;
+//! P = 100 000 runs 3 times; the median is printed beside the best),
 //! `SKIP_BIG` skips P = 100 000, `BIG_ONLY` runs P = 100 once, `PROFILE` also reports the time
 //! spent in the right-hand side, `EXPORT_JSON=path` writes the P = 100 problem in the input format
 //! of `crates/cli/src/bench/scipy_pbe.py` (for the scipy reference).
@@ -15,7 +17,8 @@
 use std::time::Instant;
 
 use pbe::exact::solve_exact;
-use pbe::ode::{solve_adams, AdamsOptions, Atol, OdeSolution};
+use pbe::kernel::BreakupSolver;
+use pbe::ode::{solve_adams, solve_adams_newton, AdamsOptions, Atol, OdeSolution};
 use pbe::rates::rates_from_law;
 use pbe::{CriticalStressLaw, FrequencyTable, Interpolation, Kernel, OutOfRange};
 
@@ -73,34 +76,45 @@ fn run(
         max_steps: 5_000_000,
         ..AdamsOptions::default()
     };
+    let chord = std::env::var_os("CHORD").is_some();
     let mut best = f64::INFINITY;
+    let mut times = Vec::with_capacity(reps);
     let mut best_rhs = f64::INFINITY;
     let mut sol = None;
     for _ in 0..reps {
         let mut in_rhs = std::time::Duration::ZERO;
         let profile = std::env::var_os("PROFILE").is_some();
         let start = Instant::now();
-        let s = solve_adams(
-            |_t, n: &[f64], d: &mut [f64]| {
-                if profile {
-                    let s = Instant::now();
-                    op.apply(rates, n, d);
-                    in_rhs += s.elapsed();
-                } else {
-                    op.apply(rates, n, d);
-                }
-                Ok(())
-            },
-            0.0,
-            &n0,
-            t,
-            &o,
-        )
+        let rhs = |_t, n: &[f64], d: &mut [f64]| {
+            if profile {
+                let s = Instant::now();
+                op.apply(rates, n, d);
+                in_rhs += s.elapsed();
+            } else {
+                op.apply(rates, n, d);
+            }
+            Ok(())
+        };
+        let s = if chord {
+            let mut solver = BreakupSolver::new(&op, rates);
+            solve_adams_newton(rhs, &mut solver, 0.0, &n0, t, &o)
+        } else {
+            solve_adams(rhs, 0.0, &n0, t, &o)
+        }
         .unwrap();
-        best = best.min(start.elapsed().as_secs_f64());
+        let elapsed = start.elapsed().as_secs_f64();
+        times.push(elapsed);
+        best = best.min(elapsed);
         best_rhs = best_rhs.min(in_rhs.as_secs_f64());
         sol = Some(s);
     }
+    times.sort_by(f64::total_cmp);
+    println!(
+        "  {} runs: best {:.4} ms, median {:.4} ms",
+        reps,
+        best * 1e3,
+        times[reps / 2] * 1e3
+    );
     if std::env::var_os("PROFILE").is_some() {
         println!(
             "  time in the right-hand side (best run): {:.3} ms",

@@ -9,6 +9,8 @@
 use crate::error::PbeError;
 use crate::ode::{LinearSolver, RhsResult};
 
+mod ternary;
+
 /// Relative tolerance on the mass balance of each column of a user table.
 const TABLE_MASS_TOLERANCE: f64 = 1e-10;
 
@@ -162,7 +164,7 @@ impl Kernel {
         }
         let births = match self {
             Kernel::BinaryUniform => Births::BinaryUniform,
-            Kernel::Ternary => Births::sparse(classes, Kernel::ternary_daughters),
+            Kernel::Ternary => Births::Ternary,
             Kernel::Table(t) => {
                 if t.classes != classes {
                     return Err(PbeError::invalid(
@@ -202,6 +204,8 @@ enum Births {
     },
     /// `beta(p, q) = 2/(q-1)`: births by a running suffix sum.
     BinaryUniform,
+    /// The ternary kernel, its coefficients written out (`ternary`).
+    Ternary,
 }
 
 impl Births {
@@ -261,6 +265,13 @@ impl BreakupOperator {
             Births::BinaryUniform => (2..=self.classes)
                 .flat_map(|q| (1..q).map(move |p| (p, q, 2.0 / (q - 1) as f64)))
                 .collect(),
+            Births::Ternary => (1..=self.classes)
+                .flat_map(|q| {
+                    Kernel::ternary_daughters(q)
+                        .into_iter()
+                        .map(move |(p, b)| (p, q, b))
+                })
+                .collect(),
         }
     }
 
@@ -272,15 +283,19 @@ impl BreakupOperator {
     pub fn apply(&self, rates: &[f64], n: &[f64], dndt: &mut [f64]) {
         let p_max = self.classes;
         debug_assert!(rates.len() == p_max && n.len() == p_max && dndt.len() == p_max);
-        for i in 0..p_max {
-            dndt[i] = -rates[i] * n[i];
-        }
+        let losses = |dndt: &mut [f64]| {
+            for i in 0..p_max {
+                dndt[i] = -rates[i] * n[i];
+            }
+        };
         match &self.births {
+            Births::Ternary => ternary::apply(rates, n, &mut dndt[..p_max]),
             Births::Sparse {
                 start,
                 daughter,
                 coef,
             } => {
+                losses(dndt);
                 for q in 0..p_max {
                     let r = rates[q] * n[q];
                     if r == 0.0 {
@@ -292,6 +307,7 @@ impl BreakupOperator {
                 }
             }
             Births::BinaryUniform => {
+                losses(dndt);
                 // births_p = sum_{q > p} 2 r_q / (q - 1), accumulated from the largest class down.
                 let mut suffix = 0.0;
                 for i in (0..p_max).rev() {
@@ -323,6 +339,7 @@ impl BreakupOperator {
         let p_max = self.classes;
         debug_assert!(rates.len() == p_max && inv_diag.len() == p_max && b.len() == p_max);
         match &self.births {
+            Births::Ternary => ternary::solve_shifted(rates, gamma, inv_diag, &mut b[..p_max]),
             Births::Sparse {
                 start,
                 daughter,
@@ -499,6 +516,59 @@ mod tests {
         }
         for q in 1..=classes {
             assert_eq!(a.can_break(q), q >= 4);
+        }
+    }
+
+    /// The written-out ternary passes (`kernel/ternary.rs`) against the compressed columns built
+    /// from `ternary_daughters`, for every P up to 70 (all partial last groups and the small
+    /// cases where group 1 feeds itself) and two larger ones: the right-hand side and the
+    /// shifted solve agree to rounding.
+    #[test]
+    fn specialised_ternary_matches_the_compressed_columns() {
+        for classes in (1..=70).chain([403, 1001]) {
+            let fast = Kernel::Ternary.compile(classes).unwrap();
+            let generic = BreakupOperator {
+                classes,
+                births: Births::sparse(classes, Kernel::ternary_daughters),
+                breakable: (1..=classes).map(|q| q >= 4).collect(),
+            };
+            let rates: Vec<f64> = (1..=classes)
+                .map(|p| if p >= 4 { 0.3 + (p as f64).sqrt() } else { 0.0 })
+                .collect();
+            let n: Vec<f64> = (1..=classes)
+                .map(|p| 1.0 + (p as f64 * 0.37).sin())
+                .collect();
+            let (mut a, mut b) = (vec![f64::NAN; classes], vec![f64::NAN; classes]);
+            fast.apply(&rates, &n, &mut a);
+            generic.apply(&rates, &n, &mut b);
+            let scale = rates.iter().zip(&n).map(|(r, n)| r * n).fold(1.0, f64::max);
+            for p in 0..classes {
+                assert!(
+                    (a[p] - b[p]).abs() <= 1e-14 * scale,
+                    "P={classes} apply p={}: {} vs {}",
+                    p + 1,
+                    a[p],
+                    b[p]
+                );
+            }
+            for gamma in [0.0, 0.05, 2.0, 1e3] {
+                let mut inv_diag = vec![0.0; classes];
+                BreakupOperator::shifted_inverse_diagonal(&rates, gamma, &mut inv_diag);
+                let (mut x, mut y) = (n.clone(), n.clone());
+                fast.solve_shifted(&rates, gamma, &inv_diag, &mut x);
+                generic.solve_shifted(&rates, gamma, &inv_diag, &mut y);
+                let scale = y.iter().fold(1.0, |s: f64, v| s.max(v.abs()));
+                for p in 0..classes {
+                    assert!(
+                        (x[p] - y[p]).abs() <= 1e-13 * scale,
+                        "P={classes} gamma={gamma} solve p={}: {} vs {}",
+                        p + 1,
+                        x[p],
+                        y[p]
+                    );
+                }
+            }
+            assert_eq!(fast.entries(), generic.entries(), "P={classes}");
         }
     }
 

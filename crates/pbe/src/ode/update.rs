@@ -116,50 +116,66 @@ fn run<const L: usize>(
 }
 
 fn update_fixed<const L: usize>(v: UpdateView<'_, L>, l: &[f64; L], rtol: f64) -> bool {
-    let cols = v.cols.0;
+    let mut cols = v.cols.0;
     let n = v.acor.len();
     for c in &cols {
         assert_eq!(c.len(), n);
     }
-    #[allow(clippy::needless_range_loop)] // i indexes L columns at once
     match v.weights {
         None => {
-            for i in 0..n {
-                let e = v.acor[i];
-                for j in 0..L {
-                    cols[j][i] += l[j] * e;
-                }
-            }
+            blocks::<L>(&mut cols, v.acor, l, |_, _| {});
             true
         }
-        Some((inv_w, AtolRef::Scalar(atol))) => {
+        Some((inv_w, atol)) => {
             let inv_w = &mut inv_w[..n];
-            let mut check = 0.0;
-            for i in 0..n {
-                let e = v.acor[i];
-                for j in 0..L {
-                    cols[j][i] += l[j] * e;
-                }
-                let w = rtol * cols[0][i].abs() + atol;
+            // The finiteness check in four lanes: one running sum would be a chain of dependent
+            // additions, the slowest part of the pass.
+            let mut check = [0.0; 4];
+            blocks::<L>(&mut cols, v.acor, l, |i, z0| {
+                let a = match atol {
+                    AtolRef::Scalar(a) => a,
+                    AtolRef::Vector(a) => a[i],
+                };
+                let w = rtol * z0.abs() + a;
                 inv_w[i] = 1.0 / w;
-                check += w + inv_w[i];
-            }
-            check.is_finite()
+                check[i % 4] += w + inv_w[i];
+            });
+            check.iter().sum::<f64>().is_finite()
         }
-        Some((inv_w, AtolRef::Vector(atol))) => {
-            let (inv_w, atol) = (&mut inv_w[..n], &atol[..n]);
-            let mut check = 0.0;
-            for i in 0..n {
-                let e = v.acor[i];
-                for j in 0..L {
-                    cols[j][i] += l[j] * e;
-                }
-                let w = rtol * cols[0][i].abs() + atol[i];
-                inv_w[i] = 1.0 / w;
-                check += w + inv_w[i];
+    }
+}
+
+/// `z_j += l_j e` over blocks of four components (whose lanes vectorize), then `weigh(i, z_0[i])`
+/// for each component of the block; the last `n % 4` components one by one.
+#[inline(always)]
+fn blocks<const L: usize>(
+    cols: &mut [&mut [f64]; L],
+    acor: &[f64],
+    l: &[f64; L],
+    mut weigh: impl FnMut(usize, f64),
+) {
+    let n = acor.len();
+    let full = n - n % 4;
+    for base in (0..full).step_by(4) {
+        let e: [f64; 4] = acor[base..base + 4].try_into().expect("four lanes");
+        for j in 0..L {
+            let c: &mut [f64; 4] = (&mut cols[j][base..base + 4])
+                .try_into()
+                .expect("four lanes");
+            for k in 0..4 {
+                c[k] += l[j] * e[k];
             }
-            check.is_finite()
         }
+        for k in 0..4 {
+            weigh(base + k, cols[0][base + k]);
+        }
+    }
+    for i in full..n {
+        let e = acor[i];
+        for j in 0..L {
+            cols[j][i] += l[j] * e;
+        }
+        weigh(i, cols[0][i]);
     }
 }
 
