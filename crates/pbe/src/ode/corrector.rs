@@ -13,7 +13,7 @@
 //! order of [`super::norm::wrms`], so the norms are those of `wrms` bit for bit; long arrays are
 //! split into pieces whose lane sums are combined as in [`super::parallel`].
 
-use super::parallel::{reduce, Split};
+use super::parallel::{avx2_dispatch, reduce, Split};
 
 /// Lane sums of `(d w)^2`, `(e w)^2` and `(d w)(d_prev w)`.
 #[derive(Clone, Copy, Debug, Default)]
@@ -96,14 +96,25 @@ pub(crate) enum Iteration {
 /// iteration, where `||e|| = ||d||`, and `dx` is zero for `SecondAndLast`).
 pub(crate) fn correct(h: f64, l0: f64, view: CorrectView<'_>, iteration: Iteration) -> Sums {
     match iteration {
-        Iteration::First => reduce(view, &|v| first(h, l0, v), &Sums::add),
-        Iteration::Second => reduce(view, &|v| later::<true>(h, l0, v), &Sums::add),
-        Iteration::Later => reduce(view, &|v| later::<false>(h, l0, v), &Sums::add),
-        Iteration::SecondAndLast => reduce(view, &|v| last(h, l0, v), &Sums::add),
+        Iteration::First => reduce(view, &|v| first_leaf(h, l0, v), &Sums::add),
+        Iteration::Second => reduce(view, &|v| later_leaf::<true>(h, l0, v), &Sums::add),
+        Iteration::Later => reduce(view, &|v| later_leaf::<false>(h, l0, v), &Sums::add),
+        Iteration::SecondAndLast => reduce(view, &|v| last_leaf(h, l0, v), &Sums::add),
     }
 }
 
+avx2_dispatch! {
+    fn first_leaf<>(h: f64, l0: f64, v: CorrectView<'_>) -> Sums => first
+}
+avx2_dispatch! {
+    fn later_leaf<const SECOND: bool>(h: f64, l0: f64, v: CorrectView<'_>) -> Sums => later
+}
+avx2_dispatch! {
+    fn last_leaf<>(h: f64, l0: f64, v: CorrectView<'_>) -> Sums => last
+}
+
 /// `e = h f - z_1`, `acor = e`, `y = z_0 + l_0 e`, lanes of `(e w)^2`.
+#[inline(always)]
 fn first(h: f64, l0: f64, v: CorrectView<'_>) -> Sums {
     let n = v.z0.len();
     let (z0, z1, fv, inv_w) = (v.z0, &v.z1[..n], &v.fv[..n], &v.inv_w[..n]);
@@ -136,6 +147,7 @@ fn first(h: f64, l0: f64, v: CorrectView<'_>) -> Sums {
 
 /// `e = h f - z_1`, `d = e - acor`, `acor = e`, lanes of `(d w)^2` and `(e w)^2`: the iterate and
 /// the change are not needed after the last iteration (the update forms the new `z_0`).
+#[inline(always)]
 fn last(h: f64, _l0: f64, v: CorrectView<'_>) -> Sums {
     let n = v.z0.len();
     let (z1, fv, inv_w) = (&v.z1[..n], &v.fv[..n], &v.inv_w[..n]);
@@ -167,6 +179,7 @@ fn last(h: f64, _l0: f64, v: CorrectView<'_>) -> Sums {
 
 /// `e = h f - z_1`, `d = e - acor`, then `dcor = d`, `acor = e`, `y = z_0 + l_0 e`, with the lane
 /// sums; the previous change is `acor` itself at the second iteration (`SECOND`), else `dcor`.
+#[inline(always)]
 fn later<const SECOND: bool>(h: f64, l0: f64, v: CorrectView<'_>) -> Sums {
     let n = v.z0.len();
     let (z0, z1, fv, inv_w) = (v.z0, &v.z1[..n], &v.fv[..n], &v.inv_w[..n]);

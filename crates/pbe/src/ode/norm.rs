@@ -7,7 +7,7 @@
 //! A local error `||e|| <= 1` is acceptable. The weights are stored as reciprocals so the norm,
 //! evaluated several times per step, costs no division.
 
-use super::parallel::{reduce, Split};
+use super::parallel::{avx2_dispatch, reduce, Split};
 
 /// A weight that cannot be used, by component.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -57,7 +57,7 @@ pub(crate) fn wrms(v: &[f64], inv_w: &[f64]) -> f64 {
     debug_assert_eq!(v.len(), inv_w.len());
     let acc = reduce(
         Pair { v, inv_w },
-        &lane_sums,
+        &lane_sums_leaf,
         &|a: [f64; 4], b: [f64; 4]| std::array::from_fn(|k| a[k] + b[k]),
     );
     (((acc[0] + acc[1]) + (acc[2] + acc[3])) / v.len() as f64).sqrt()
@@ -128,6 +128,11 @@ impl Split for Pair<'_> {
     }
 }
 
+avx2_dispatch! {
+    fn lane_sums_leaf<>(p: Pair<'_>) -> [f64; 4] => lane_sums
+}
+
+#[inline(always)]
 fn lane_sums(p: Pair<'_>) -> [f64; 4] {
     let mut acc = [0.0f64; 4];
     let (vc, wc) = (p.v.chunks_exact(4), p.inv_w.chunks_exact(4));

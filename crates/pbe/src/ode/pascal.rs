@@ -14,7 +14,7 @@
 //! depend on the split.
 
 use super::adams::MAX_ORDER;
-use super::parallel::{for_each, Columns};
+use super::parallel::{avx2_dispatch, for_each, Columns};
 
 /// Shifts the first `q + 1` columns (each of length `n`) of `z` by `+1` (`forward`) or `-1`.
 pub(crate) fn shift(z: &mut [f64], n: usize, q: usize, forward: bool) {
@@ -49,11 +49,15 @@ pub(crate) fn shift(z: &mut [f64], n: usize, q: usize, forward: bool) {
 }
 
 fn run<const L: usize, const FORWARD: bool>(z: &mut [f64], n: usize) {
-    for_each(Columns::<L>::new(z, n), &shift_fixed::<L, FORWARD>);
+    for_each(Columns::<L>::new(z, n), &shift_leaf::<L, FORWARD>);
+}
+
+avx2_dispatch! {
+    fn shift_leaf<const L: usize, const FORWARD: bool>(view: Columns<'_, L>) => shift_fixed
 }
 
 /// The shift for `L = q + 1` columns.
-#[inline]
+#[inline(always)]
 fn shift_fixed<const L: usize, const FORWARD: bool>(view: Columns<'_, L>) {
     let cols = view.0;
     let n = cols[0].len();

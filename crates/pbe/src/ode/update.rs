@@ -7,7 +7,7 @@
 //! ([`super::parallel`]). Neither has a reduction that depends on the split.
 
 use super::adams::MAX_ORDER;
-use super::parallel::{for_each, reduce, Columns, Split};
+use super::parallel::{avx2_dispatch, for_each, reduce, Columns, Split};
 
 /// The absolute tolerance of the weights: one for all components (no array to read) or one each.
 #[derive(Clone, Copy, Debug)]
@@ -112,9 +112,15 @@ fn run<const L: usize>(
         acor,
         weights,
     };
-    reduce(view, &|v| update_fixed::<L>(v, &coef, rtol), &|a, b| a && b)
+    reduce(view, &|v| update_leaf::<L>(v, &coef, rtol), &|a, b| a && b)
 }
 
+avx2_dispatch! {
+    fn update_leaf<const L: usize>(v: UpdateView<'_, L>, l: &[f64; L], rtol: f64) -> bool
+        => update_fixed
+}
+
+#[inline(always)]
 fn update_fixed<const L: usize>(v: UpdateView<'_, L>, l: &[f64; L], rtol: f64) -> bool {
     let mut cols = v.cols.0;
     let n = v.acor.len();
@@ -123,39 +129,35 @@ fn update_fixed<const L: usize>(v: UpdateView<'_, L>, l: &[f64; L], rtol: f64) -
     }
     match v.weights {
         None => {
-            blocks::<L>(&mut cols, v.acor, l, |_, _| {});
+            update_blocks::<L, false>(&mut cols, v.acor, l, rtol, |_| 0.0, &mut []);
             true
         }
-        Some((inv_w, atol)) => {
-            let inv_w = &mut inv_w[..n];
-            // The finiteness check in four lanes: one running sum would be a chain of dependent
-            // additions, the slowest part of the pass.
-            let mut check = [0.0; 4];
-            blocks::<L>(&mut cols, v.acor, l, |i, z0| {
-                let a = match atol {
-                    AtolRef::Scalar(a) => a,
-                    AtolRef::Vector(a) => a[i],
-                };
-                let w = rtol * z0.abs() + a;
-                inv_w[i] = 1.0 / w;
-                check[i % 4] += w + inv_w[i];
-            });
-            check.iter().sum::<f64>().is_finite()
+        Some((inv_w, AtolRef::Scalar(a))) => {
+            update_blocks::<L, true>(&mut cols, v.acor, l, rtol, |_| a, &mut inv_w[..n])
+        }
+        Some((inv_w, AtolRef::Vector(atol))) => {
+            let atol = &atol[..n];
+            update_blocks::<L, true>(&mut cols, v.acor, l, rtol, |i| atol[i], &mut inv_w[..n])
         }
     }
 }
 
-/// `z_j += l_j e` over blocks of four components (whose lanes vectorize), then `weigh(i, z_0[i])`
-/// for each component of the block; the last `n % 4` components one by one.
+/// `z_j += l_j e` over blocks of four components, whose lanes vectorize, and with `WEIGH` the
+/// weights `inv_w = 1 / (rtol |z_0| + atol(i))` of the block; the last `n % 4` components one by
+/// one. The finiteness check is summed in four lanes too: one running sum would be a chain of
+/// dependent additions, the slowest part of the pass.
 #[inline(always)]
-fn blocks<const L: usize>(
+fn update_blocks<const L: usize, const WEIGH: bool>(
     cols: &mut [&mut [f64]; L],
     acor: &[f64],
     l: &[f64; L],
-    mut weigh: impl FnMut(usize, f64),
-) {
+    rtol: f64,
+    atol: impl Fn(usize) -> f64,
+    inv_w: &mut [f64],
+) -> bool {
     let n = acor.len();
     let full = n - n % 4;
+    let mut check = [0.0; 4];
     for base in (0..full).step_by(4) {
         let e: [f64; 4] = acor[base..base + 4].try_into().expect("four lanes");
         for j in 0..L {
@@ -166,8 +168,13 @@ fn blocks<const L: usize>(
                 c[k] += l[j] * e[k];
             }
         }
-        for k in 0..4 {
-            weigh(base + k, cols[0][base + k]);
+        if WEIGH {
+            let iw: &mut [f64; 4] = (&mut inv_w[base..base + 4]).try_into().expect("four lanes");
+            for k in 0..4 {
+                let w = rtol * cols[0][base + k].abs() + atol(base + k);
+                iw[k] = 1.0 / w;
+                check[k] += w + iw[k];
+            }
         }
     }
     for i in full..n {
@@ -175,8 +182,13 @@ fn blocks<const L: usize>(
         for j in 0..L {
             cols[j][i] += l[j] * e;
         }
-        weigh(i, cols[0][i]);
+        if WEIGH {
+            let w = rtol * cols[0][i].abs() + atol(i);
+            inv_w[i] = 1.0 / w;
+            check[i - full] += w + inv_w[i];
+        }
     }
+    check.iter().sum::<f64>().is_finite()
 }
 
 /// `z_j *= r^j`, `j = 1 ..= q`, for the first `q + 1` columns of `z` (each of length `n`).
@@ -204,9 +216,14 @@ pub(crate) fn rescale(z: &mut [f64], n: usize, q: usize, r: f64) {
 
 fn rescale_run<const L: usize>(z: &mut [f64], n: usize, powers: &[f64; MAX_ORDER + 1]) {
     let p: [f64; L] = std::array::from_fn(|j| powers[j]);
-    for_each(Columns::<L>::new(z, n), &|c| rescale_fixed::<L>(c, &p));
+    for_each(Columns::<L>::new(z, n), &|c| rescale_leaf::<L>(c, &p));
 }
 
+avx2_dispatch! {
+    fn rescale_leaf<const L: usize>(c: Columns<'_, L>, powers: &[f64; L]) => rescale_fixed
+}
+
+#[inline(always)]
 fn rescale_fixed<const L: usize>(c: Columns<'_, L>, powers: &[f64; L]) {
     let cols = c.0;
     let n = cols[0].len();
