@@ -160,6 +160,7 @@ fn update_blocks<const L: usize, const WEIGH: bool>(
     let mut check = [0.0; 4];
     for base in (0..full).step_by(4) {
         let e: [f64; 4] = acor[base..base + 4].try_into().expect("four lanes");
+        let mut z0 = [0.0; 4];
         for j in 0..L {
             let c: &mut [f64; 4] = (&mut cols[j][base..base + 4])
                 .try_into()
@@ -167,13 +168,17 @@ fn update_blocks<const L: usize, const WEIGH: bool>(
             for k in 0..4 {
                 c[k] += l[j] * e[k];
             }
+            if j == 0 {
+                z0 = *c;
+            }
         }
         if WEIGH {
+            let w: [f64; 4] = std::array::from_fn(|k| rtol * z0[k].abs() + atol(base + k));
+            let inv: [f64; 4] = std::array::from_fn(|k| 1.0 / w[k]);
             let iw: &mut [f64; 4] = (&mut inv_w[base..base + 4]).try_into().expect("four lanes");
+            *iw = inv;
             for k in 0..4 {
-                let w = rtol * cols[0][base + k].abs() + atol(base + k);
-                iw[k] = 1.0 / w;
-                check[k] += w + iw[k];
+                check[k] += w[k] + inv[k];
             }
         }
     }
