@@ -23,6 +23,7 @@ pub mod kernel;
 pub mod moments;
 pub mod ode;
 pub mod rates;
+mod simd;
 pub mod solve;
 
 pub use error::PbeError;

@@ -13,7 +13,8 @@
 //! order of [`super::norm::wrms`], so the norms are those of `wrms` bit for bit; long arrays are
 //! split into pieces whose lane sums are combined as in [`super::parallel`].
 
-use super::parallel::{avx2_dispatch, reduce, Split};
+use super::parallel::{reduce, Split};
+use crate::simd::avx2_dispatch;
 
 /// Lane sums of `(d w)^2`, `(e w)^2` and `(d w)(d_prev w)`.
 #[derive(Clone, Copy, Debug, Default)]

@@ -7,7 +7,8 @@
 //! A local error `||e|| <= 1` is acceptable. The weights are stored as reciprocals so the norm,
 //! evaluated several times per step, costs no division.
 
-use super::parallel::{avx2_dispatch, reduce, Split};
+use super::parallel::{reduce, Split};
+use crate::simd::avx2_dispatch;
 
 /// A weight that cannot be used, by component.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -9,42 +9,12 @@
 //! computed exactly as a plain loop would.
 //!
 //! On x86-64 processors with AVX2 the kernels run in a copy compiled for AVX2, chosen at run time
-//! ([`avx2_dispatch`]): twice the lanes of the SSE2 baseline for the same operations in the same
-//! order, and no fused multiply-adds, so the numbers are bit for bit those of the baseline.
+//! ([`crate::simd`]).
 
 /// Components per piece of a split array.
 pub(crate) const CHUNK: usize = 16_384;
 /// Arrays at least this long are split and processed in parallel.
 pub(crate) const PARALLEL_MIN: usize = 2 * CHUNK;
-
-/// `fn $name<consts>(args) -> ret`, which calls `$kernel` (an `#[inline(always)]` function of
-/// the same signature) compiled for AVX2 when the processor has it (a run-time check, cached by
-/// the standard library), else as compiled for the baseline.
-macro_rules! avx2_dispatch {
-    (
-        $(#[$meta:meta])*
-        fn $name:ident<$(const $c:ident: $ct:ty),*>($($a:ident: $t:ty),* $(,)?) $(-> $r:ty)?
-            => $kernel:ident
-    ) => {
-        $(#[$meta])*
-        #[inline]
-        fn $name<$(const $c: $ct),*>($($a: $t),*) $(-> $r)? {
-            #[cfg(target_arch = "x86_64")]
-            {
-                #[target_feature(enable = "avx2")]
-                fn avx2<$(const $c: $ct),*>($($a: $t),*) $(-> $r)? {
-                    $kernel::<$($c),*>($($a),*)
-                }
-                if std::arch::is_x86_feature_detected!("avx2") {
-                    // SAFETY: the processor has AVX2, checked just above.
-                    return unsafe { avx2::<$($c),*>($($a),*) };
-                }
-            }
-            $kernel::<$($c),*>($($a),*)
-        }
-    };
-}
-pub(crate) use avx2_dispatch;
 
 /// A set of equally long slices that can be cut at a common index.
 pub(crate) trait Split: Sized + Send {

@@ -14,7 +14,8 @@
 //! depend on the split.
 
 use super::adams::MAX_ORDER;
-use super::parallel::{avx2_dispatch, for_each, Columns};
+use super::parallel::{for_each, Columns};
+use crate::simd::avx2_dispatch;
 
 /// Shifts the first `q + 1` columns (each of length `n`) of `z` by `+1` (`forward`) or `-1`.
 pub(crate) fn shift(z: &mut [f64], n: usize, q: usize, forward: bool) {

@@ -7,7 +7,8 @@
 //! ([`super::parallel`]). Neither has a reduction that depends on the split.
 
 use super::adams::MAX_ORDER;
-use super::parallel::{avx2_dispatch, for_each, reduce, Columns, Split};
+use super::parallel::{for_each, reduce, Columns, Split};
+use crate::simd::avx2_dispatch;
 
 /// The absolute tolerance of the weights: one for all components (no array to read) or one each.
 #[derive(Clone, Copy, Debug)]
