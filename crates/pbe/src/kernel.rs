@@ -3,8 +3,9 @@
 //!
 //! A kernel is *compiled* once for a number of classes `P` into a [`BreakupOperator`], which
 //! evaluates the right-hand side of eqs. 12-13 in O(number of nonzero `beta`) work: O(P) for the
-//! ternary kernel (each parent feeds at most four classes) and, through a running suffix sum, O(P)
-//! for the binary uniform kernel too.
+//! ternary kernel (each parent feeds at most four classes; its coefficients written out, one pass
+//! over groups of four parents, `kernel/ternary.rs`) and, through a running suffix sum, O(P) for
+//! the binary uniform kernel too.
 
 use crate::error::PbeError;
 use crate::ode::{LinearSolver, RhsResult};

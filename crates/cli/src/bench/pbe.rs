@@ -3,6 +3,13 @@
 //! iteration) and the exact one beside scipy's LSODA and VODE-Adams on the same equations and
 //! tolerances; and P = 100 000 classes with the ternary kernel. Wall times are medians; CPU times
 //! (all threads) are means per run, given because the machine may be shared.
+//!
+//! The paper case times both sides by the same rule: one untimed warm-up run, then runs until at
+//! least [`PAPER_MIN_RUNS`] of them and at least the budget (1 s, 0.2 s with `--quick`) have
+//! passed, each solver on its own; the median wall time of those runs and their mean CPU time.
+//! scipy runs in its own process (`scipy_pbe.py`), on the problem built here (the same `n0`,
+//! rates, kernel entries, output times, `rtol` and `atol`), its right-hand side a sparse
+//! matrix-vector product.
 
 use anyhow::Result;
 use pbe::{Method, PbeProblem};
@@ -13,6 +20,8 @@ use crate::stages::pbe::PbeSettings;
 
 const SCIPY_SCRIPT: &str = include_str!("scipy_pbe.py");
 const PAPER_HAMAKER: f64 = 9.66e-20;
+/// Fewest timed runs of each solver on the paper case (ours and scipy's alike).
+const PAPER_MIN_RUNS: usize = 5;
 
 fn error_in_tolerances(y: &[f64], exact: &[f64], rtol: f64, atol: f64) -> f64 {
     y.iter()
@@ -37,8 +46,12 @@ pub(super) fn bench(quick: bool) -> Result<Report> {
     };
     let (rtol, atol) = (case.pbe.rtol, case.pbe.atol);
     let label = format!("paper P=100, t_end={:.2e} s", t[t.len() - 1]);
-    let (t_exact, cpu_exact, exact) =
-        median_and_cpu_seconds(3, budget, || pbe::solve(&problem, &t, &Method::Exact));
+    // One untimed warm-up run before each timing, as for scipy.
+    let timed = |method: &Method| {
+        let _ = pbe::solve(&problem, &t, method);
+        median_and_cpu_seconds(PAPER_MIN_RUNS, budget, || pbe::solve(&problem, &t, method))
+    };
+    let (t_exact, cpu_exact, exact) = timed(&Method::Exact);
     let exact = exact?;
     let exact_final = exact.at(exact.t.len() - 1).to_vec();
     let adams_method = Method::Adams {
@@ -53,9 +66,8 @@ pub(super) fn bench(quick: bool) -> Result<Report> {
         max_order: 12,
         max_steps: 5_000_000,
     };
-    let adams_row = |method: &Method, repeats: usize| -> Result<(Row, f64)> {
-        let (wall, cpu, sol) =
-            median_and_cpu_seconds(repeats, budget, || pbe::solve(&problem, &t, method));
+    let adams_row = |method: &Method| -> Result<(Row, f64)> {
+        let (wall, cpu, sol) = timed(method);
         let sol = sol?;
         let err = error_in_tolerances(sol.at(sol.t.len() - 1), &exact_final, rtol, atol);
         let row = Row {
@@ -77,9 +89,9 @@ pub(super) fn bench(quick: bool) -> Result<Report> {
         };
         Ok((row, wall))
     };
-    let (mut newton_row, t_adams) = adams_row(&adams_method, 5)?;
+    let (mut newton_row, t_adams) = adams_row(&adams_method)?;
     newton_row.note = format!("chord iteration; {}; target <= 5 ms", newton_row.note);
-    let (mut functional_row, t_functional) = adams_row(&functional_method, 5)?;
+    let (mut functional_row, t_functional) = adams_row(&functional_method)?;
     functional_row.note = format!("functional iteration; {}", functional_row.note);
     let exact_row = Row {
         case: label.clone(),
@@ -97,7 +109,7 @@ pub(super) fn bench(quick: bool) -> Result<Report> {
 
     let mut speedups = Vec::new();
     let mut functional_speedups = Vec::new();
-    match scipy_reference(&problem, &t, rtol, atol, if quick { 1 } else { 3 }) {
+    match scipy_reference(&problem, &t, rtol, atol, PAPER_MIN_RUNS, budget) {
         Ok(reference) => {
             for (name, key) in [("scipy LSODA", "lsoda"), ("scipy vode adams", "vode_adams")] {
                 let r = &reference[key];
@@ -114,9 +126,10 @@ pub(super) fn bench(quick: bool) -> Result<Report> {
                     nsteps: None,
                     error_in_tolerances: Some(error_in_tolerances(&y, &exact_final, rtol, atol)),
                     note: format!(
-                        "cpu {:.4} ms; scipy {}, sparse RHS",
+                        "cpu {:.4} ms; scipy {}, sparse RHS; median of {} runs",
                         cpu * 1e3,
-                        reference["scipy"].as_str().unwrap_or("?")
+                        reference["scipy"].as_str().unwrap_or("?"),
+                        r["runs"].as_u64().unwrap_or(0)
                     ),
                 });
             }
@@ -191,13 +204,15 @@ pub(super) fn bench(quick: bool) -> Result<Report> {
 /// Horizon of the P = 100 000 benchmark, s: a ten-minute mixing cycle.
 const BIG_T_END: f64 = 600.0;
 
-/// Runs the scipy script (with `$DISPMIX_PYTHON`, else `python3`) on the same problem.
+/// Runs the scipy script (with `$DISPMIX_PYTHON`, else `python3`) on the same problem, timing each
+/// solver by the module's rule: a warm-up run, then at least `repeat` runs and `budget` seconds.
 fn scipy_reference(
     problem: &PbeProblem,
     t: &[f64],
     rtol: f64,
     atol: f64,
     repeat: usize,
+    budget: f64,
 ) -> Result<serde_json::Value> {
     let op = problem.kernel.compile(problem.n0.len())?;
     let entries = op.entries();
@@ -211,6 +226,7 @@ fn scipy_reference(
         "rtol": rtol,
         "atol": atol,
         "repeat": repeat,
+        "budget": budget,
     });
     super::run_python_script(SCIPY_SCRIPT, &input)
 }

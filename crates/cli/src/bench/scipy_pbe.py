@@ -1,9 +1,13 @@
 """Reference timings for `dispmix bench pbe`: scipy's LSODA and VODE (Adams) on the same equations.
 
 Reads a JSON problem on standard input (n0, rates, the nonzero kernel entries, t_eval, rtol, atol,
-repeat) and prints a JSON report (median wall time and mean CPU time per run). The right-hand
-side is a sparse matrix-vector product, the
-fastest way to state eqs. 12-13 in scipy, so the comparison is with scipy at its best.
+repeat, budget) and prints a JSON report (median wall time and mean CPU time per run). The
+right-hand side is a sparse matrix-vector product, the fastest way to state eqs. 12-13 in scipy,
+so the comparison is with scipy at its best.
+
+Timing rule, the same as for dispmix's own solvers in `dispmix bench pbe`: one untimed warm-up
+run, then runs until at least `repeat` of them and at least `budget` seconds, the median wall
+time of those runs and their mean CPU time.
 """
 
 import json
@@ -28,6 +32,7 @@ def main():
     A = csr_matrix((vals, (rows, cols)), shape=(P, P))
     t_eval = np.asarray(d["t_eval"], dtype=float)
     rtol, atol, repeat = d["rtol"], d["atol"], int(d["repeat"])
+    budget = float(d.get("budget", 0.0))
     calls = [0]
 
     def fun(t, y):
@@ -52,18 +57,21 @@ def main():
 
     report = {"scipy": scipy.__version__, "numpy": np.__version__}
     for name, solver in (("lsoda", lsoda), ("vode_adams", vode_adams)):
+        solver()  # warm-up, untimed
         times = []
         cpu_start = time.process_time()
-        for _ in range(repeat):
+        started = time.perf_counter()
+        while len(times) < repeat or time.perf_counter() - started < budget:
             calls[0] = 0
             start = time.perf_counter()
             y = solver()
             times.append(time.perf_counter() - start)
-        cpu = (time.process_time() - cpu_start) / repeat
+        cpu = (time.process_time() - cpu_start) / len(times)
         report[name] = {
             "seconds": sorted(times)[len(times) // 2],
             "cpu_seconds": cpu,
             "nfev": calls[0],
+            "runs": len(times),
             "y_final": y.tolist(),
         }
     json.dump(report, sys.stdout)

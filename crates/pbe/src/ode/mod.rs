@@ -52,7 +52,8 @@
 //! passes (prediction, correction, update with the next step's weights) reads and writes every
 //! array once ([`pascal`], `corrector`, `update`); systems of at least 32 768 components run them
 //! on rayon's threads in fixed pieces, so the numbers do not depend on the thread count
-//! (`parallel`).
+//! (`parallel`). On x86-64 processors with AVX2 these passes run in a copy compiled for AVX2,
+//! chosen at run time, with the same numbers bit for bit (`crate::simd`).
 //!
 //! # Checks
 //!
