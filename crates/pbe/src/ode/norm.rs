@@ -64,24 +64,36 @@ pub(crate) fn wrms(v: &[f64], inv_w: &[f64]) -> f64 {
     (((acc[0] + acc[1]) + (acc[2] + acc[3])) / v.len() as f64).sqrt()
 }
 
-/// `||a - b||`, with one running sum as LSODE's `DVNORM` of `ACOR - SAVF` forms it (kept so the
-/// order decision matches LSODE's to the last bit); long vectors in parallel pieces, each with its
-/// own running sum, added in a fixed order.
+/// `||a - b||`, summed in four lanes as [`wrms`] (one running sum, as LSODE's `DVNORM` forms it,
+/// was a chain of dependent additions that cost 4 % of the paper case); long vectors in parallel
+/// pieces whose lane sums are added in a fixed order.
 pub(crate) fn wrms_difference(a: &[f64], b: &[f64], inv_w: &[f64]) -> f64 {
     debug_assert!(a.len() == b.len() && a.len() == inv_w.len());
-    let s = reduce(
+    let acc = reduce(
         Triple { a, b, inv_w },
         &|t: Triple<'_>| {
-            let mut s = 0.0;
-            for ((x, y), w) in t.a.iter().zip(t.b).zip(t.inv_w) {
-                let d = (x - y) * w;
-                s += d * d;
+            let mut acc = [0.0f64; 4];
+            let (ac, bc, wc) = (
+                t.a.chunks_exact(4),
+                t.b.chunks_exact(4),
+                t.inv_w.chunks_exact(4),
+            );
+            let (ar, br, wr) = (ac.remainder(), bc.remainder(), wc.remainder());
+            for ((x, y), w) in ac.zip(bc).zip(wc) {
+                for k in 0..4 {
+                    let d = (x[k] - y[k]) * w[k];
+                    acc[k] += d * d;
+                }
             }
-            s
+            for (k, ((x, y), w)) in ar.iter().zip(br).zip(wr).enumerate() {
+                let d = (x - y) * w;
+                acc[k] += d * d;
+            }
+            acc
         },
-        &|x, y| x + y,
+        &|x: [f64; 4], y: [f64; 4]| std::array::from_fn(|k| x[k] + y[k]),
     );
-    (s / a.len() as f64).sqrt()
+    (((acc[0] + acc[1]) + (acc[2] + acc[3])) / a.len() as f64).sqrt()
 }
 
 struct Triple<'a> {
