@@ -195,8 +195,8 @@ fn main() {
     println!("P = 100: worst error at t = {:.4e}", t[k_worst]);
     println!(
         "P = 100: {:.3} ms, {} steps, {} nfev, {} rejected, {} corrector failures, max order {}, \
-         stability_limited {}, bounded {} probes {} rho {:.4e}, error {worst:.2} tolerances, \
-         {:.3} us/step",
+         stability_limited {}, bounded {} probes {} rho {:.4e}, setups {} solves {}, error \
+         {worst:.2} tolerances, {:.3} us/step",
         secs * 1e3,
         sol.stats.nsteps,
         sol.stats.nfev,
@@ -207,6 +207,8 @@ fn main() {
         sol.stats.bounded_steps,
         sol.stats.probes,
         sol.stats.rho,
+        sol.stats.setups,
+        sol.stats.solves,
         secs / sol.stats.nsteps as f64 * 1e6
     );
     if std::env::var_os("SKIP_BIG").is_some() {
