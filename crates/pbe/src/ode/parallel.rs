@@ -7,6 +7,9 @@
 //! sums of the norms) are combined left to right up the same tree. The tree depends on `n` only,
 //! so the numbers are identical whatever the number of threads, and shorter arrays are one piece,
 //! computed exactly as a plain loop would.
+//!
+//! On x86-64 processors with AVX2 the kernels run in a copy compiled for AVX2, chosen at run time
+//! ([`crate::simd`]).
 
 /// Components per piece of a split array.
 pub(crate) const CHUNK: usize = 16_384;
