@@ -13,7 +13,7 @@
 //!
 //! Environment: `VERBOSE=1` prints every iteration's relative change; `ANDERSON` and `RR`
 //! override `anderson_depth` and `refactor_ratio`; `LU=1` factorises with the exact LU instead
-//! of the symmetric `LDL^T`.
+//! of the single-precision symmetric `LDL^T`, `DOUBLE=1` with the double-precision `LDL^T`.
 
 use std::time::Instant;
 
@@ -166,6 +166,11 @@ fn main() {
         if let Ok(d) = std::env::var("LU") {
             if d == "1" {
                 params.factorisation = flow::solver::Factorisation::Lu;
+            }
+        }
+        if let Ok(d) = std::env::var("DOUBLE") {
+            if d == "1" {
+                params.factorisation = flow::solver::Factorisation::SymmetricLdlt;
             }
         }
         if let Ok(d) = std::env::var("RR") {

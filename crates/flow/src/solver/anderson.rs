@@ -8,6 +8,8 @@
 
 use std::collections::VecDeque;
 
+use rayon::prelude::*;
+
 /// Anderson mixing state.
 #[derive(Debug, Clone)]
 pub struct Anderson {
@@ -16,11 +18,34 @@ pub struct Anderson {
     d_g: VecDeque<Vec<f64>>,
     last_f: Vec<f64>,
     last_g: Vec<f64>,
+    /// A spare vector for the next residual.
+    scratch: Vec<f64>,
     best: f64,
 }
 
+/// Entries per parallel chunk of [`dot`]: fixed, so the sum's order and hence its rounding do
+/// not depend on the thread count.
+const CHUNK: usize = 8192;
+
 fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+    let partial: Vec<f64> = a
+        .par_chunks(CHUNK)
+        .zip(b.par_chunks(CHUNK))
+        .map(|(a, b)| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>())
+        .collect();
+    partial.iter().sum()
+}
+
+/// `out = a - b`, reusing `out`'s allocation.
+fn difference_into(out: &mut Vec<f64>, a: &[f64], b: &[f64]) {
+    out.resize(a.len(), 0.0);
+    out.par_chunks_mut(CHUNK)
+        .zip(a.par_chunks(CHUNK).zip(b.par_chunks(CHUNK)))
+        .for_each(|(o, (a, b))| {
+            for ((o, a), b) in o.iter_mut().zip(a).zip(b) {
+                *o = a - b;
+            }
+        });
 }
 
 impl Anderson {
@@ -32,13 +57,15 @@ impl Anderson {
             d_g: VecDeque::new(),
             last_f: Vec::new(),
             last_g: Vec::new(),
+            scratch: Vec::new(),
             best: f64::INFINITY,
         }
     }
 
     /// Given the iterate `x` and its image `g = G(x)`, writes the next iterate into `x`.
     pub fn step(&mut self, x: &mut [f64], g: &[f64]) {
-        let f: Vec<f64> = g.iter().zip(x.iter()).map(|(g, x)| g - x).collect();
+        let mut f = std::mem::take(&mut self.scratch);
+        difference_into(&mut f, g, x);
         let norm = dot(&f, &f).sqrt();
         // A residual far above the best seen means the history describes another regime.
         if norm > 1e2 * self.best {
@@ -47,14 +74,19 @@ impl Anderson {
         }
         self.best = self.best.min(norm);
         if self.depth > 0 && !self.last_f.is_empty() {
-            self.d_f
-                .push_back(f.iter().zip(&self.last_f).map(|(a, b)| a - b).collect());
-            self.d_g
-                .push_back(g.iter().zip(&self.last_g).map(|(a, b)| a - b).collect());
-            if self.d_f.len() > self.depth {
-                self.d_f.pop_front();
-                self.d_g.pop_front();
-            }
+            // Reuse the oldest difference vectors once the history is full.
+            let (mut df, mut dg) = if self.d_f.len() >= self.depth {
+                (
+                    self.d_f.pop_front().unwrap_or_default(),
+                    self.d_g.pop_front().unwrap_or_default(),
+                )
+            } else {
+                (Vec::new(), Vec::new())
+            };
+            difference_into(&mut df, &f, &self.last_f);
+            difference_into(&mut dg, g, &self.last_g);
+            self.d_f.push_back(df);
+            self.d_g.push_back(dg);
         }
         let m = self.d_f.len();
         x.copy_from_slice(g);
@@ -76,18 +108,24 @@ impl Anderson {
                 a[i * m + i] += 1e-10 * scale + f64::MIN_POSITIVE;
             }
             if let Some(gamma) = solve_dense(&mut a, &mut b, m) {
-                for (k, gk) in gamma.iter().enumerate() {
-                    for (xi, dgi) in x.iter_mut().zip(&self.d_g[k]) {
-                        *xi -= gk * dgi;
+                let d_g = &self.d_g;
+                x.par_chunks_mut(CHUNK).enumerate().for_each(|(q, xc)| {
+                    let start = q * CHUNK;
+                    for (k, gk) in gamma.iter().enumerate() {
+                        let dgk = &d_g[k][start..start + xc.len()];
+                        for (xi, dgi) in xc.iter_mut().zip(dgk) {
+                            *xi -= gk * dgi;
+                        }
                     }
-                }
+                });
             } else {
                 self.d_f.clear();
                 self.d_g.clear();
             }
         }
-        self.last_f = f;
-        self.last_g = g.to_vec();
+        self.scratch = std::mem::replace(&mut self.last_f, f);
+        self.last_g.clear();
+        self.last_g.extend_from_slice(g);
     }
 }
 

@@ -91,9 +91,11 @@ impl LowerPattern {
     }
 }
 
-/// `LDL^T` factors of the symmetric part of the sign-flipped matrix.
-struct SymmetricFactors {
-    values: Vec<f64>,
+/// `LDL^T` factors of the symmetric part of the sign-flipped matrix, in double or single
+/// precision.
+enum SymmetricFactors {
+    Double(Vec<f64>),
+    Single(Vec<f32>),
 }
 
 /// The factors of one matrix.
@@ -141,6 +143,8 @@ pub struct DirectSolver {
     symbolic: Option<(BlockPattern, Symbolic)>,
     lu: Option<(Factors, Scaling, usize)>,
     scratch: Option<MemBuffer>,
+    /// Single-precision right-hand side of the solves with single-precision factors.
+    single: Option<Vec<f32>>,
     /// The pressure projection that makes converged iterates conserve mass exactly.
     pub projection: MassProjection,
     /// Symbolic analyses done so far.
@@ -211,7 +215,8 @@ impl DirectSolver {
         let err = |message: String| FlowError::LinearSolver { iteration, message };
         let reuse = matches!(&self.symbolic, Some((p, sym)) if p.same_structure(pattern)
             && matches!((sym, self.kind), (Symbolic::Lu(_), Factorisation::Lu)
-                | (Symbolic::Ldlt(..), Factorisation::SymmetricLdlt)));
+                | (Symbolic::Ldlt(..), Factorisation::SymmetricLdlt
+                    | Factorisation::SymmetricLdltSingle)));
         // Free the old factors first: at paper resolution they take gigabytes.
         self.lu = None;
         if !reuse {
@@ -231,7 +236,7 @@ impl DirectSolver {
                             .map_err(|e| err(format!("symbolic analysis: {e:?}")))?,
                     )
                 }
-                Factorisation::SymmetricLdlt => {
+                Factorisation::SymmetricLdlt | Factorisation::SymmetricLdltSingle => {
                     let lower = LowerPattern::new(pattern);
                     let sym = SymbolicSparseColMatRef::new_checked(
                         n,
@@ -296,35 +301,19 @@ impl DirectSolver {
                 let signs: Vec<i8> = (0..n)
                     .map(|i| if row_sign(i) > 0.0 { 1 } else { -1 })
                     .collect();
-                let mut l_values = vec![0.0; chol.len_val()];
-                let mut mem = MemBuffer::try_new(
-                    chol.factorize_numeric_ldlt_scratch::<f64>(par, Default::default()),
-                )
-                .map_err(|e| err(format!("out of memory: {e:?}")))?;
-                let sym = SymbolicSparseColMatRef::new_checked(
-                    n,
-                    n,
-                    &lower.col_ptr,
-                    None,
-                    &lower.row_idx,
-                );
-                let a = SparseColMatRef::new(sym, &sym_values);
-                let regularization = LdltRegularization {
-                    dynamic_regularization_signs: Some(&signs),
-                    dynamic_regularization_delta: 1e-10 * diag_max,
-                    dynamic_regularization_epsilon: 1e-14 * diag_max,
+                let factors = if self.kind == Factorisation::SymmetricLdltSingle {
+                    let single: Vec<f32> = sym_values.par_iter().map(|&v| v as f32).collect();
+                    SymmetricFactors::Single(
+                        ldlt_numeric(chol, lower, &single, &signs, diag_max as f32, par)
+                            .map_err(err)?,
+                    )
+                } else {
+                    SymmetricFactors::Double(
+                        ldlt_numeric(chol, lower, &sym_values, &signs, diag_max, par)
+                            .map_err(err)?,
+                    )
                 };
-                chol.factorize_numeric_ldlt(
-                    &mut l_values,
-                    a,
-                    Side::Lower,
-                    regularization,
-                    par,
-                    MemStack::new(&mut mem),
-                    Default::default(),
-                )
-                .map_err(|e| err(format!("numeric factorisation: {e:?}")))?;
-                Factors::Ldlt(SymmetricFactors { values: l_values })
+                Factors::Ldlt(factors)
             }
         };
         self.factor_seconds = t.elapsed().as_secs_f64();
@@ -356,16 +345,39 @@ impl DirectSolver {
                 let chol = &analysis.1;
                 let par = faer::get_global_parallelism();
                 let mem = self.scratch.get_or_insert_with(|| {
-                    MemBuffer::new(chol.solve_in_place_scratch::<f64>(1, par))
+                    MemBuffer::new(
+                        chol.solve_in_place_scratch::<f64>(1, par)
+                            .or(chol.solve_in_place_scratch::<f32>(1, par)),
+                    )
                 });
                 rhs.par_iter_mut().skip(2).step_by(3).for_each(|v| *v = -*v);
-                let ldlt = LdltRef::new(chol, &f.values);
-                ldlt.solve_in_place_with_conj(
-                    Conj::No,
-                    MatMut::from_column_major_slice_mut(rhs, n, 1),
-                    par,
-                    MemStack::new(mem),
-                );
+                match f {
+                    SymmetricFactors::Double(values) => {
+                        LdltRef::new(chol, values).solve_in_place_with_conj(
+                            Conj::No,
+                            MatMut::from_column_major_slice_mut(rhs, n, 1),
+                            par,
+                            MemStack::new(mem),
+                        );
+                    }
+                    SymmetricFactors::Single(values) => {
+                        let single = self.single.get_or_insert_with(Vec::new);
+                        single.resize(n, 0.0);
+                        single
+                            .par_iter_mut()
+                            .zip(rhs.par_iter())
+                            .for_each(|(s, &v)| *s = v as f32);
+                        LdltRef::new(chol, values).solve_in_place_with_conj(
+                            Conj::No,
+                            MatMut::from_column_major_slice_mut(single, n, 1),
+                            par,
+                            MemStack::new(mem),
+                        );
+                        rhs.par_iter_mut()
+                            .zip(single.par_iter())
+                            .for_each(|(v, &s)| *v = s as f64);
+                    }
+                }
             }
         }
         self.solve_count += 1;
@@ -373,7 +385,49 @@ impl DirectSolver {
     }
 }
 
+/// Numeric `LDL^T` factorisation, in the precision of `values`, of the symmetric matrix with
+/// the lower triangle `lower` (values `values`), pivots of the wrong sign (by `signs`) or below
+/// `1e-14 diag_max` regularised.
+fn ldlt_numeric<T>(
+    chol: &SymbolicCholesky<usize>,
+    lower: &LowerPattern,
+    values: &[T],
+    signs: &[i8],
+    diag_max: T,
+    par: faer::Par,
+) -> Result<Vec<T>, String>
+where
+    T: faer::traits::RealField + Copy + From<f32>,
+{
+    let n = lower.col_ptr.len() - 1;
+    let mut l_values = vec![T::from(0.0); chol.len_val()];
+    let mut mem =
+        MemBuffer::try_new(chol.factorize_numeric_ldlt_scratch::<T>(par, Default::default()))
+            .map_err(|e| format!("out of memory: {e:?}"))?;
+    let sym = SymbolicSparseColMatRef::new_checked(n, n, &lower.col_ptr, None, &lower.row_idx);
+    let a = SparseColMatRef::new(sym, values);
+    let regularization = LdltRegularization {
+        dynamic_regularization_signs: Some(signs),
+        dynamic_regularization_delta: T::from(1e-10) * diag_max,
+        dynamic_regularization_epsilon: T::from(1e-14) * diag_max,
+    };
+    chol.factorize_numeric_ldlt(
+        &mut l_values,
+        a,
+        Side::Lower,
+        regularization,
+        par,
+        MemStack::new(&mut mem),
+        Default::default(),
+    )
+    .map_err(|e| format!("numeric factorisation: {e:?}"))?;
+    Ok(l_values)
+}
+
 /// `out = b - A x` for the matrix of `pattern` and `values`; returns `max |out|`.
+///
+/// Row-wise by cells in parallel (through the pattern's transposed block positions), each row
+/// summed in a fixed order, so the result does not depend on the thread count.
 pub fn residual(
     pattern: &BlockPattern,
     values: &[f64],
@@ -381,13 +435,22 @@ pub fn residual(
     b: &[f64],
     out: &mut [f64],
 ) -> f64 {
-    out.copy_from_slice(b);
-    for (j, &xj) in x.iter().enumerate() {
-        if xj != 0.0 {
-            for k in pattern.col_ptr[j]..pattern.col_ptr[j + 1] {
-                out[pattern.row_idx[k]] -= values[k] * xj;
+    out.par_chunks_mut(3)
+        .zip(b.par_chunks(3))
+        .enumerate()
+        .map(|(r, (o, br))| {
+            let mut acc = [br[0], br[1], br[2]];
+            for (&c, &k) in pattern.blocks_of(r).iter().zip(pattern.transposed_of(r)) {
+                for j in 0..3 {
+                    let xj = x[3 * c + j];
+                    let base = pattern.at(c, k, 0, j);
+                    for (i, a) in acc.iter_mut().enumerate() {
+                        *a -= values[base + i] * xj;
+                    }
+                }
             }
-        }
-    }
-    out.iter().fold(0.0, |m, v| m.max(v.abs()))
+            o.copy_from_slice(&acc);
+            acc.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+        })
+        .reduce(|| 0.0, f64::max)
 }

@@ -7,9 +7,14 @@ use crate::error::{check_count, check_positive, FlowError};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Factorisation {
     /// `LDL^T` of the symmetric part of the sign-flipped matrix, AMD ordering: an approximate
-    /// inverse with several times less fill than the LU; the default.
-    #[default]
+    /// inverse with several times less fill than the LU.
     SymmetricLdlt,
+    /// The same `LDL^T` computed and applied in single precision (`f32`): half the memory
+    /// traffic of the triangular solves that dominate an iteration, and a faster factorisation.
+    /// Only the preconditioner is single: residuals, iterates and the mass projection stay in
+    /// `f64`, so the converged solution is the same to the solver tolerance. The default.
+    #[default]
+    SymmetricLdltSingle,
     /// Sparse LU with partial pivoting of the matrix itself (COLAMD ordering): exact, costlier.
     Lu,
 }
@@ -54,7 +59,7 @@ pub struct FlowParams {
     /// run and whatever the machine's load.
     pub factor_cost: f64,
     /// The factorisation that preconditions the linear solves (default
-    /// [`Factorisation::SymmetricLdlt`]).
+    /// [`Factorisation::SymmetricLdltSingle`]).
     pub factorisation: Factorisation,
 }
 
@@ -73,7 +78,7 @@ impl Default for FlowParams {
             non_orthogonal_limit: 1.0,
             refactor_ratio: 0.95,
             factor_cost: 10.0,
-            factorisation: Factorisation::SymmetricLdlt,
+            factorisation: Factorisation::SymmetricLdltSingle,
         }
     }
 }

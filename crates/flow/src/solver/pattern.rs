@@ -22,6 +22,9 @@ pub struct BlockPattern {
     diag: Vec<usize>,
     /// For each link: position of `n` in `p`'s list and of `p` in `n`'s list.
     link_pos: Vec<[usize; 2]>,
+    /// For each entry `c` of cell `r`'s list (`nb[nb_offsets[r] + k]`), the position of `r` in
+    /// `c`'s list: row access to the column-stored blocks.
+    transposed: Vec<usize>,
 }
 
 impl BlockPattern {
@@ -55,6 +58,12 @@ impl BlockPattern {
             .iter()
             .map(|l| [pos(l.n, l.p), pos(l.p, l.n)])
             .collect();
+        let mut transposed = Vec::with_capacity(nb.len());
+        for r in 0..n {
+            for &c in &nb[nb_offsets[r]..nb_offsets[r + 1]] {
+                transposed.push(pos(r, c));
+            }
+        }
         let mut col_ptr = Vec::with_capacity(3 * n + 1);
         col_ptr.push(0);
         let mut row_idx = Vec::with_capacity(9 * nb.len());
@@ -74,7 +83,14 @@ impl BlockPattern {
             nb,
             diag,
             link_pos,
+            transposed,
         }
+    }
+
+    /// For each block `(k, c)` of cell `r`'s list (`c = blocks_of(r)[k]`), the position of `r`
+    /// in `c`'s list, so that row `3 r + i` holds the entries at `at(c, transposed_of(r)[k], i, j)`.
+    pub fn transposed_of(&self, r: usize) -> &[usize] {
+        &self.transposed[self.nb_offsets[r]..self.nb_offsets[r + 1]]
     }
 
     /// Number of stored values.
