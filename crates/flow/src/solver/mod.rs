@@ -10,6 +10,7 @@
 //! - [`solution`]: per-cell fields, derived quantities and the tracking nodes.
 //! - [`quasi_steady`]: one steady Stokes solve per rotor position.
 //! - [`transient`]: time marching on the sliding mesh (BDF2), inertia kept.
+//! - [`window`]: one matrix pattern (and symbolic analysis) for a window of rotor angles.
 
 pub mod anderson;
 pub mod assemble;
@@ -23,6 +24,7 @@ pub mod quasi_steady;
 pub mod solution;
 pub mod stokes;
 pub mod transient;
+pub mod window;
 
 pub use assemble::State;
 pub use params::{Factorisation, FlowParams};

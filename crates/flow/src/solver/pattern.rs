@@ -30,7 +30,17 @@ pub struct BlockPattern {
 impl BlockPattern {
     /// The pattern of `links`.
     pub fn new(links: &Links) -> Self {
+        Self::with_extra_blocks(links, &[])
+    }
+
+    /// The pattern of `links` plus blocks coupling each cell pair of `extra` (both ways), which
+    /// no link writes: a pattern that serves several poses (see [`window`](super::window)).
+    pub fn with_extra_blocks(links: &Links, extra: &[[usize; 2]]) -> Self {
         let n = links.n_cells();
+        let mut extra_of: Vec<[usize; 2]> =
+            extra.iter().flat_map(|&[a, b]| [[a, b], [b, a]]).collect();
+        extra_of.sort_unstable();
+        let mut next_extra = 0;
         let mut nb_offsets = vec![0usize; n + 1];
         let mut nb = Vec::with_capacity(n + 2 * links.links.len());
         let mut diag = vec![0usize; n];
@@ -41,6 +51,10 @@ impl BlockPattern {
             for &l in links.links_of(c) {
                 let link = &links.links[l];
                 scratch.push(if link.p == c { link.n } else { link.p });
+            }
+            while next_extra < extra_of.len() && extra_of[next_extra][0] == c {
+                scratch.push(extra_of[next_extra][1]);
+                next_extra += 1;
             }
             scratch.sort_unstable();
             scratch.dedup();

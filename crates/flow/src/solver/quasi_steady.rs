@@ -3,10 +3,10 @@
 
 use super::assemble::State;
 use super::linear::DirectSolver;
-use super::links::Links;
 use super::params::FlowParams;
 use super::solution::{build, Solution};
-use super::stokes::{solve_pose, PoseOperators};
+use super::stokes::solve_pose;
+use super::window::PatternWindow;
 use crate::error::FlowError;
 use crate::mesh::{Mesh, Point};
 use crate::progress::Progress;
@@ -19,6 +19,7 @@ pub struct QuasiSteadySolver {
     params: FlowParams,
     body_force: Point,
     direct: DirectSolver,
+    window: PatternWindow,
     warm: Option<(State, Vec<f64>)>,
     older: Option<(State, Vec<f64>)>,
     solves: usize,
@@ -33,6 +34,7 @@ impl QuasiSteadySolver {
             params,
             body_force: [0.0, 0.0],
             direct: DirectSolver::default(),
+            window: PatternWindow::default(),
             warm: None,
             older: None,
             solves: 0,
@@ -90,7 +92,7 @@ impl QuasiSteadySolver {
             }
         }
         let pose = self.mesh.pose(zone_angles);
-        let ops = PoseOperators::new(Links::new(&self.mesh, &pose));
+        let ops = self.window.operators(&self.mesh, &pose);
         let initial = self.initial_guess(zone_angles);
         let step = self.solves;
         self.solves += 1;

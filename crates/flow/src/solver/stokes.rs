@@ -62,8 +62,14 @@ pub struct PoseOperators {
 impl PoseOperators {
     /// Builds the operators of `links`.
     pub fn new(links: Links) -> Self {
-        let gradient = LsGradient::new(&links);
         let pattern = BlockPattern::new(&links);
+        Self::with_pattern(links, pattern)
+    }
+
+    /// The operators of `links` with the matrix pattern `pattern`, which must hold every block
+    /// of `links` (it may hold more, e.g. [`BlockPattern::with_extra_blocks`]).
+    pub fn with_pattern(links: Links, pattern: BlockPattern) -> Self {
+        let gradient = LsGradient::new(&links);
         Self {
             links,
             gradient,

@@ -20,7 +20,8 @@ use super::links::{BoundaryValue, LinkOrigin, Links};
 use super::params::FlowParams;
 use super::quasi_steady::QuasiSteadySolver;
 use super::solution::{build, Solution};
-use super::stokes::{solve_pose, PoseOperators};
+use super::stokes::solve_pose;
+use super::window::PatternWindow;
 use crate::error::{check_positive, FlowError};
 use crate::mesh::{dot, sub, Mesh, Point};
 use crate::progress::Progress;
@@ -100,6 +101,7 @@ pub struct TransientSolver {
     dt: f64,
     body_force: Point,
     direct: DirectSolver,
+    window: PatternWindow,
     time: f64,
     step: usize,
     /// `u^n` and `u^{n-1}` (the latter once two levels exist).
@@ -135,6 +137,7 @@ impl TransientSolver {
             dt,
             body_force: [0.0, 0.0],
             direct: DirectSolver::default(),
+            window: PatternWindow::default(),
             time: 0.0,
             step: 0,
             current,
@@ -208,8 +211,9 @@ impl TransientSolver {
         let t = self.time + self.dt;
         let angles: Vec<f64> = self.mesh.zones.iter().map(|z| z.omega * t).collect();
         let pose = self.mesh.pose(&angles);
-        let links = Links::new(&self.mesh, &pose);
-        let mesh_flux: Vec<f64> = links
+        let ops = self.window.operators(&self.mesh, &pose);
+        let mesh_flux: Vec<f64> = ops
+            .links
             .links
             .iter()
             .map(|l| match l.origin {
@@ -256,7 +260,6 @@ impl TransientSolver {
             history,
             mesh_flux,
         };
-        let ops = PoseOperators::new(links);
         let sol = solve_pose(
             &ops,
             &mut self.direct,
