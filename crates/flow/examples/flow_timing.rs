@@ -11,8 +11,8 @@
 //! seconds per step (all threads) and the load average, and the per-phase wall-clock split
 //! (assembly and gradients, symbolic analysis, numeric factorisation, triangular solves).
 //!
-//! Environment: `VERBOSE=1` prints every iteration's relative change; `ANDERSON` and `RR`
-//! override `anderson_depth` and `refactor_ratio`; `LU=1` factorises with the exact LU instead
+//! Environment: `VERBOSE=1` prints every iteration's relative change; `ANDERSON`, `RR` and
+//! `FACTOR_COST` override `anderson_depth`, `refactor_ratio` and `factor_cost`; `LU=1` factorises with the exact LU instead
 //! of the single-precision symmetric `LDL^T`, `DOUBLE=1` with the double-precision `LDL^T`.
 
 use std::time::Instant;
@@ -172,6 +172,9 @@ fn main() {
             if d == "1" {
                 params.factorisation = flow::solver::Factorisation::SymmetricLdlt;
             }
+        }
+        if let Ok(d) = std::env::var("FACTOR_COST") {
+            params.factor_cost = d.parse().expect("cost");
         }
         if let Ok(d) = std::env::var("RR") {
             params.refactor_ratio = d.parse().expect("ratio");

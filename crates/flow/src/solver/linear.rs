@@ -16,11 +16,16 @@
 //!   iterate is made to conserve mass to round-off by a pressure projection
 //!   ([`projection`](super::projection)) rather than by solving `K` exactly. Identity rows (the
 //!   pressure pin of a closed domain) become identity rows and columns.
+//! - [`Factorisation::SymmetricLdltSingle`]: the same `LDL^T` in single precision. The
+//!   triangular solves, one per Picard iteration, read the whole factor (27 million entries at
+//!   91k cells) and are limited by memory traffic: `f32` halves it. Residuals, iterates and the
+//!   projection stay `f64`, so only the preconditioner is rounded, which changes neither the
+//!   iteration counts nor the converged solution (`solver::tests::factorisation`).
 //! - [`Factorisation::Lu`]: faer's sparse LU of `K` itself (COLAMD ordering, partial pivoting).
 //!
 //! The symbolic analysis (fill-reducing ordering, elimination structure) is reused for every
 //! matrix with the same pattern: across Picard iterations always, across rotor positions
-//! whenever the interface overlaps keep their topology. The numeric factors are reused too: the
+//! while they stay within one [`PatternWindow`](super::window::PatternWindow). The numeric factors are reused too: the
 //! Picard iteration takes defect-correction steps `x + M^-1 (b - A x)` with the factors `M` of an
 //! earlier matrix, which converge to the same solution, and refactorises only when that slows
 //! down (see [`stokes`](super::stokes)). A matrix from another rotor position (other interface

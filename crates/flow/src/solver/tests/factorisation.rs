@@ -1,18 +1,11 @@
 //! The symmetric `LDL^T` preconditioner, in double and in single precision, and the exact LU
 //! reach the same discrete solution, with mass conserved to round-off, down to n = 0.2.
 
-use crate::geometry::CouetteGeometry;
 use crate::progress::NoProgress;
 use crate::solver::{Factorisation, FlowParams, QuasiSteadySolver, Solution};
 
 fn solve(n: f64, factorisation: Factorisation) -> Solution {
-    let g = CouetteGeometry {
-        n_radial_rotor: 4,
-        n_radial_stator: 4,
-        n_theta_rotor: 48,
-        n_theta_stator: 60,
-        ..Default::default()
-    };
+    let g = super::small_couette();
     let params = FlowParams {
         power_law_index: n,
         tolerance: 1e-8,
