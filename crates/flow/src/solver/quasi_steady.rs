@@ -51,9 +51,9 @@ impl QuasiSteadySolver {
         &self.params
     }
 
-    /// The solver's LU factors and symbolic analysis, to hand to a transient run.
-    pub(crate) fn into_direct(self) -> DirectSolver {
-        self.direct
+    /// The solver's factors, symbolic analyses and pattern window, to hand to a transient run.
+    pub(crate) fn into_direct(self) -> (DirectSolver, PatternWindow) {
+        (self.direct, self.window)
     }
 
     /// A uniform body force, N/m^3 (default zero).

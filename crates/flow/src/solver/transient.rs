@@ -152,10 +152,11 @@ impl TransientSolver {
         self
     }
 
-    /// Takes over a quasi-steady solver's LU factors (they precondition the transient steps as
-    /// well as they did the neighbouring positions).
+    /// Takes over a quasi-steady solver's factors (they precondition the transient steps as
+    /// well as they did the neighbouring positions) and its pattern window with the symbolic
+    /// analyses.
     pub fn with_factors_of(mut self, quasi_steady: QuasiSteadySolver) -> Self {
-        self.direct = quasi_steady.into_direct();
+        (self.direct, self.window) = quasi_steady.into_direct();
         self
     }
 
