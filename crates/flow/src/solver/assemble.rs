@@ -174,6 +174,7 @@ impl Lagged {
 }
 
 /// What one interior link contributes, before it is scattered to its two cells.
+#[derive(Debug, Clone, Copy, Default)]
 struct LinkTerms {
     /// `mu_f alpha_f`, Pa s.
     a: f64,
@@ -204,6 +205,8 @@ pub struct System {
     pub mu_ref: f64,
     /// Length scale of the rows, m.
     pub h_ref: f64,
+    /// Per-link terms of the last assembly (kept to reuse the allocation).
+    terms: Vec<LinkTerms>,
 }
 
 impl System {
@@ -267,11 +270,12 @@ pub fn assemble(
     let inv_a = |c: usize| links.volume[c] / lagged.a_diag[c];
     // Per-link terms in parallel (each link writes its own entry)...
     let psi = params.non_orthogonal_limit;
-    let terms: Vec<LinkTerms> = links
-        .links
-        .par_iter()
-        .zip(lagged.mu_link.par_iter())
-        .map(|(link, &mu)| {
+    let mut terms = std::mem::take(&mut sys.terms);
+    terms.resize(links.links.len(), LinkTerms::default());
+    terms
+        .par_iter_mut()
+        .zip(links.links.par_iter().zip(lagged.mu_link.par_iter()))
+        .for_each(|(out, (link, &mu))| {
             let (p, nn) = (link.p, link.n);
             let w = link.w;
             let s = link.s;
@@ -301,14 +305,13 @@ pub fn assemble(
             let d_alpha =
                 params.stabilisation * (w * inv_a(p) + (1.0 - w) * inv_a(nn)) * link.alpha;
             let x = dot(s, mul(&gavg, link.skew)) + d_alpha * dot(gpavg, link.d);
-            LinkTerms {
+            *out = LinkTerms {
                 a: mu * link.alpha,
                 e,
                 d_alpha,
                 x,
-            }
-        })
-        .collect();
+            };
+        });
     sys.d_alpha
         .par_iter_mut()
         .zip(sys.explicit_flux.par_iter_mut())
@@ -421,6 +424,7 @@ pub fn assemble(
         sys.d_alpha_boundary[kb] = d_alpha;
         sys.explicit_boundary_flux[kb] = x;
     }
+    sys.terms = terms;
     let vals = &mut sys.values;
     let rhs = &mut sys.rhs;
     if let Some(r) = pin {
