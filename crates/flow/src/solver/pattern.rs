@@ -22,12 +22,25 @@ pub struct BlockPattern {
     diag: Vec<usize>,
     /// For each link: position of `n` in `p`'s list and of `p` in `n`'s list.
     link_pos: Vec<[usize; 2]>,
+    /// For each entry `c` of cell `r`'s list (`nb[nb_offsets[r] + k]`), the position of `r` in
+    /// `c`'s list: row access to the column-stored blocks.
+    transposed: Vec<usize>,
 }
 
 impl BlockPattern {
     /// The pattern of `links`.
     pub fn new(links: &Links) -> Self {
+        Self::with_extra_blocks(links, &[])
+    }
+
+    /// The pattern of `links` plus blocks coupling each cell pair of `extra` (both ways), which
+    /// no link writes: a pattern that serves several poses (see [`window`](super::window)).
+    pub fn with_extra_blocks(links: &Links, extra: &[[usize; 2]]) -> Self {
         let n = links.n_cells();
+        let mut extra_of: Vec<[usize; 2]> =
+            extra.iter().flat_map(|&[a, b]| [[a, b], [b, a]]).collect();
+        extra_of.sort_unstable();
+        let mut next_extra = 0;
         let mut nb_offsets = vec![0usize; n + 1];
         let mut nb = Vec::with_capacity(n + 2 * links.links.len());
         let mut diag = vec![0usize; n];
@@ -38,6 +51,10 @@ impl BlockPattern {
             for &l in links.links_of(c) {
                 let link = &links.links[l];
                 scratch.push(if link.p == c { link.n } else { link.p });
+            }
+            while next_extra < extra_of.len() && extra_of[next_extra][0] == c {
+                scratch.push(extra_of[next_extra][1]);
+                next_extra += 1;
             }
             scratch.sort_unstable();
             scratch.dedup();
@@ -55,6 +72,12 @@ impl BlockPattern {
             .iter()
             .map(|l| [pos(l.n, l.p), pos(l.p, l.n)])
             .collect();
+        let mut transposed = Vec::with_capacity(nb.len());
+        for r in 0..n {
+            for &c in &nb[nb_offsets[r]..nb_offsets[r + 1]] {
+                transposed.push(pos(r, c));
+            }
+        }
         let mut col_ptr = Vec::with_capacity(3 * n + 1);
         col_ptr.push(0);
         let mut row_idx = Vec::with_capacity(9 * nb.len());
@@ -74,7 +97,14 @@ impl BlockPattern {
             nb,
             diag,
             link_pos,
+            transposed,
         }
+    }
+
+    /// For each block `(k, c)` of cell `r`'s list (`c = blocks_of(r)[k]`), the position of `r`
+    /// in `c`'s list, so that row `3 r + i` holds the entries at `at(c, transposed_of(r)[k], i, j)`.
+    pub fn transposed_of(&self, r: usize) -> &[usize] {
+        &self.transposed[self.nb_offsets[r]..self.nb_offsets[r + 1]]
     }
 
     /// Number of stored values.
