@@ -140,6 +140,7 @@ pub(super) fn bench(quick: bool) -> Result<Report> {
         note: "7 columns, values and gradients; paper: 2.9 s per step on 8 MPI processes".into(),
     });
     rows.push(tracking_step(quick)?);
+    rows.push(tracking_step_with(quick, true)?);
     Ok(Report {
         stage: "track".into(),
         machine: super::machine(),
@@ -185,8 +186,17 @@ fn synthetic(p: [f64; 2], t: f64) -> [f64; 7] {
     ]
 }
 
-/// Median time of one tracking step (push + advance) of 1900 tracers on the mixer's nodes.
+/// Median time of one tracking step (push + advance) of 1900 tracers on the mixer's nodes, the
+/// nodal fits computed on demand as in a run (its first steps pay for the fits of every region
+/// its tracers reach for the first time).
 pub(crate) fn tracking_step(quick: bool) -> Result<Row> {
+    tracking_step_with(quick, false)
+}
+
+/// [`tracking_step`], with every nodal fit computed before the timed steps if `prepared`: the
+/// steady state of a long run, once its tracers have visited the mixer (the fits' one-off cost is
+/// reported in the note).
+fn tracking_step_with(quick: bool, prepared: bool) -> Result<Row> {
     let resolution = if quick { 1.0 } else { 3.0 };
     let geometry = MixerGeometry {
         resolution,
@@ -196,6 +206,11 @@ pub(crate) fn tracking_step(quick: bool) -> Result<Row> {
     let zones = mesh_zones(&mesh);
     let nodes: usize = zones.iter().map(|z| z.nodes.len()).sum();
     let mut field = zoned_field(&zones, &mesh_interfaces(&mesh))?;
+    let (started, cpu0) = (std::time::Instant::now(), cpu_seconds());
+    if prepared {
+        field.prepare_fits()?;
+    }
+    let prepare = (started.elapsed().as_secs_f64(), cpu_seconds() - cpu0);
     let domain = TrackDomain::Mixer(MixerDomain::new(&geometry)?);
     let mut tracers = Tracers::seed(&domain, 1900, 0.0, 2022)?;
     let params = TracerParams::default();
@@ -216,12 +231,14 @@ pub(crate) fn tracking_step(quick: bool) -> Result<Row> {
     let mut next = values_at(dt);
     let steps = if quick { 10 } else { 30 };
     let mut times = Vec::with_capacity(steps);
+    let mut pushes = Vec::with_capacity(steps);
     let mut cpu = Vec::with_capacity(steps);
     let mut put_backs = 0;
     for k in 1..=steps {
         let (t0, t1) = ((k - 1) as f64 * dt, k as f64 * dt);
         let (started, cpu0) = (std::time::Instant::now(), cpu_seconds());
         field.push_step(t1, &next)?;
+        pushes.push(started.elapsed().as_secs_f64());
         let (_, info) = tracers.advance(&field, &domain, t0, t1, &params)?;
         times.push(started.elapsed().as_secs_f64());
         cpu.push(cpu_seconds() - cpu0);
@@ -230,29 +247,44 @@ pub(crate) fn tracking_step(quick: bool) -> Result<Row> {
         next = values_at((k + 1) as f64 * dt);
     }
     // The first steps compute the nodal fits of regions no tracer has reached yet; skip them.
-    let warm = &mut times[steps / 5..];
-    warm.sort_by(f64::total_cmp);
-    let cpu = &mut cpu[steps / 5..];
-    cpu.sort_by(f64::total_cmp);
+    let median = |v: &mut [f64]| {
+        let v = &mut v[steps / 5..];
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let (wall, push, cpu) = (median(&mut times), median(&mut pushes), median(&mut cpu));
     let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
     let load = load
         .split_whitespace()
         .take(3)
         .collect::<Vec<_>>()
         .join(" ");
+    let fits = if prepared {
+        format!(
+            "all fits prepared first ({:.2} s, CPU {:.2} s)",
+            prepare.0, prepare.1
+        )
+    } else {
+        "fits on demand".to_string()
+    };
     Ok(Row {
         case: format!("tracking step, mixer res {resolution}"),
-        solver: "push + 1900 Euler".into(),
-        seconds: warm[warm.len() / 2],
+        solver: if prepared {
+            "push + 1900 Euler, warm".into()
+        } else {
+            "push + 1900 Euler".into()
+        },
+        seconds: wall,
         nfev: None,
         nsteps: Some(steps),
         error_in_tolerances: None,
         note: format!(
-            "{} cells, {nodes} nodes in {} zones; CPU {:.1} ms per step (all threads); {put_backs} \
-             put-backs; target 0.05 s on 2 cores; load average {load}",
+            "{} cells, {nodes} nodes in {} zones; {fits}; CPU {:.1} ms per step (all threads), \
+             push {:.1} ms; {put_backs} put-backs; target 0.05 s on 2 cores; load average {load}",
             mesh.n_cells(),
             zones.len(),
-            1e3 * cpu[cpu.len() / 2]
+            1e3 * cpu,
+            1e3 * push
         ),
     })
 }

@@ -94,7 +94,7 @@ impl ZonedField {
                 let mut g = [[0.0; 2]; COLUMNS];
                 field.evaluate_with_gradient_into(xi, &mut c, &mut g)?;
                 // Rows of J are grad Q_u and grad Q_v in the zone frame; d xi / d x = R(theta)^T.
-                let theta = self.zones[z].motion().rotation(t);
+                let theta = self.rotation(z, t);
                 Ok(FlowSample {
                     velocity: turn.vector([c[0], c[1]]),
                     gradient: turn.left(theta.right_inverse([g[0], g[1]])),

@@ -128,6 +128,12 @@ impl RigidMotion {
         self.apply(self.rotation(t).inverse(), x)
     }
 
+    /// [`RigidMotion::to_zone`] with `r = R(theta(t))` already known (the same numbers).
+    #[inline]
+    pub fn to_zone_with(&self, r: Rotation, x: [f64; 2]) -> [f64; 2] {
+        self.apply(r.inverse(), x)
+    }
+
     /// The absolute point of the zone-frame point `xi` at time `t`: `x = c + R (xi - c)`.
     pub fn to_absolute(&self, xi: [f64; 2], t: f64) -> [f64; 2] {
         self.apply(self.rotation(t), xi)

@@ -60,7 +60,12 @@ impl ZonedField {
                         .map_err(in_zone(z))
                 })
                 .collect::<Result<Vec<_>, _>>()?;
-            self.steps.push(Step { time, fields });
+            let rotations = self.rotations_at(time);
+            self.steps.push(Step {
+                time,
+                fields,
+                rotations,
+            });
             return Ok(());
         }
         for (z, (field, v)) in self.steps[0].fields.iter().zip(values).enumerate() {
@@ -71,6 +76,7 @@ impl ZonedField {
             field.overwrite_values(v.as_ref());
         }
         oldest.time = time;
+        oldest.rotations = self.rotations_at(time);
         self.steps.push(oldest);
         Ok(())
     }

@@ -22,6 +22,9 @@ pub enum GradientSource {
 pub(super) struct Step {
     pub(super) time: f64,
     pub(super) fields: Vec<ShepardField>,
+    /// Per zone `R(theta(time))`: computed once per step, so that a query at a step time (every
+    /// explicit Euler query) needs no sine or cosine to find its zone.
+    pub(super) rotations: Vec<Rotation>,
 }
 
 /// A flow field given on nodes grouped in rigidly moving zones, at a sequence of times, and
@@ -107,10 +110,31 @@ impl ZonedField {
 
     /// The zone owning the absolute point `p` at time `t`, and `p` in that zone's frame.
     pub fn zone_at(&self, p: [f64; 2], t: f64) -> Option<(usize, [f64; 2])> {
+        if let Some(step) = self.steps.iter().find(|s| s.time == t) {
+            return self.zones.iter().zip(&step.rotations).enumerate().find_map(
+                |(z, (zone, &r))| {
+                    let xi = zone.motion().to_zone_with(r, p);
+                    zone.contains(xi).then_some((z, xi))
+                },
+            );
+        }
         self.zones.iter().enumerate().find_map(|(z, zone)| {
             let xi = zone.motion().to_zone(p, t);
             zone.contains(xi).then_some((z, xi))
         })
+    }
+
+    /// `R(theta(t))` of zone `z`: the kept step's if `t` is a step time, else computed.
+    pub(super) fn rotation(&self, z: usize, t: f64) -> Rotation {
+        match self.steps.iter().find(|s| s.time == t) {
+            Some(step) => step.rotations[z],
+            None => self.zones[z].motion().rotation(t),
+        }
+    }
+
+    /// Per zone `R(theta(t))`, for a new step at time `t`.
+    pub(super) fn rotations_at(&self, t: f64) -> Vec<Rotation> {
+        self.zones.iter().map(|z| z.motion().rotation(t)).collect()
     }
 
     /// The rotation that carries a step's absolute-frame values at time `step_time` to time `t`

@@ -35,6 +35,8 @@ pub struct Sample {
 /// One node's share at the query point.
 struct Share {
     node: usize,
+    /// Arena slot of the node's coefficients.
+    slot: u32,
     dx: f64,
     dy: f64,
     weight: f64,
@@ -167,7 +169,7 @@ impl ShepardField {
         let nearest = nearest as usize;
 
         if dmin2 == 0.0 {
-            let a = self.coefficients(nearest)?;
+            let a = self.record(self.coefficients(nearest)?);
             for (c, v) in values.iter_mut().enumerate() {
                 *v = self.value(nearest, c);
             }
@@ -194,10 +196,11 @@ impl ShepardField {
             // W_k and grad W_k times dmin^2.
             let t = dmin / d - dmin / r;
             let g = -2.0 * t * (dmin / d) / d2;
-            // Computed here (lazily, once per node and step), read below without a check.
-            self.coefficients(k)?;
+            // Computed here (lazily, once per node and step), read below by slot.
+            let slot = self.coefficients(k)?;
             shares.push(Share {
                 node: k,
+                slot,
                 dx,
                 dy,
                 weight: t * t,
@@ -211,7 +214,7 @@ impl ShepardField {
         let mut gradients = gradients;
         for c in 0..columns {
             for (qj, s) in q.iter_mut().zip(shares.iter()) {
-                let a = &self.computed_coefficients(s.node)[c];
+                let a = &self.record(s.slot)[c];
                 *qj = self.value(s.node, c)
                     + s.dx * (a[0] * s.dx + a[1] * s.dy + a[3])
                     + s.dy * (a[2] * s.dy + a[4]);
@@ -227,7 +230,7 @@ impl ShepardField {
             if let Some(g) = gradients.as_deref_mut() {
                 let (mut gx, mut gy) = (0.0, 0.0);
                 for (s, &qj) in shares.iter().zip(q.iter()) {
-                    let a = &self.computed_coefficients(s.node)[c];
+                    let a = &self.record(s.slot)[c];
                     let qx = 2.0 * a[0] * s.dx + a[1] * s.dy + a[3];
                     let qy = a[1] * s.dx + 2.0 * a[2] * s.dy + a[4];
                     let diff = (qj - qr) - delta;

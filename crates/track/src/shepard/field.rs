@@ -1,10 +1,11 @@
 //! The values half of the interpolant: several value columns on one [`ShepardGeometry`], and the
 //! nodal coefficients of each column, computed on demand from the geometry's fit operators.
 
-use std::sync::{Arc, OnceLock};
+use std::sync::Arc;
 
 use rayon::prelude::*;
 
+use super::arena::CoefficientArena;
 use super::geometry::{first_error, ShepardGeometry};
 use super::givens::NCOEF;
 use super::params::ShepardParams;
@@ -23,14 +24,15 @@ const GATHER_CHUNK: usize = 8192;
 /// factorisations are shared, only the cheap operator products are redone.
 ///
 /// `Send + Sync`: evaluate from many threads at once; nodal coefficients are filled in on first
-/// use (`OnceLock` per node), identically whichever thread gets there first.
+/// use (once per node and step, in a flat arena reused by every step: `arena.rs`), identically
+/// whichever thread gets there first.
 #[derive(Debug)]
 pub struct ShepardField {
     geometry: Arc<ShepardGeometry>,
     columns: usize,
     /// Node-major in the geometry's stored (Z-order) numbering.
     values: Vec<f64>,
-    coefficients: Vec<OnceLock<Box<[[f64; NCOEF]]>>>,
+    coefficients: CoefficientArena,
 }
 
 impl ShepardField {
@@ -50,7 +52,7 @@ impl ShepardField {
         check_values(&geometry, &values, columns)?;
         let mut stored = vec![0.0; values.len()];
         gather(geometry.order(), &values, columns, &mut stored);
-        let coefficients = (0..geometry.len()).map(|_| OnceLock::new()).collect();
+        let coefficients = CoefficientArena::new(geometry.len(), columns);
         Ok(Self {
             geometry,
             columns,
@@ -88,8 +90,8 @@ impl ShepardField {
 
     /// Replaces the values in place (same geometry, same `columns`): the next time step without
     /// allocating a new value array or a new coefficient cache. Every cached nodal coefficient is
-    /// dropped, to be recomputed on first use from the new values; the results are identical to
-    /// those of [`ShepardField::with_values`].
+    /// invalidated (in O(1): the arena's epoch advances), to be recomputed on first use from the
+    /// new values; the results are identical to those of [`ShepardField::with_values`].
     ///
     /// # Errors
     ///
@@ -119,9 +121,7 @@ impl ShepardField {
             self.columns,
             &mut self.values,
         );
-        self.coefficients.par_iter_mut().for_each(|c| {
-            c.take();
-        });
+        self.coefficients.invalidate();
     }
 
     /// The shared geometry.
@@ -158,31 +158,21 @@ impl ShepardField {
         self.values[k * self.columns + c]
     }
 
-    /// The coefficients of stored node `k`, which [`ShepardField::coefficients`] has computed.
-    ///
-    /// # Panics
-    ///
-    /// If they have not been computed for the current values.
-    #[inline]
-    pub(crate) fn computed_coefficients(&self, k: usize) -> &[[f64; NCOEF]] {
-        self.coefficients[k]
-            .get()
-            .expect("coefficients computed before use")
+    /// The coefficients `a1..a5` of `Q_k`, stored node `k`, for every column (`[c]` for column
+    /// c), by their arena slot: on first use in this step the geometry's operator is applied to
+    /// the data. Read them with [`ShepardField::record`].
+    pub(crate) fn coefficients(&self, k: usize) -> Result<u32, TrackError> {
+        self.coefficients.get_or_compute(
+            k,
+            || self.geometry.fit(k),
+            |fit, out| fit.coefficients_rows(&self.values, self.columns, k, out),
+        )
     }
 
-    /// The coefficients `a1..a5` of `Q_k`, stored node `k`, for every column (`[c]` for column c), on first use
-    /// applying the geometry's operator to the data.
-    pub(crate) fn coefficients(&self, k: usize) -> Result<&[[f64; NCOEF]], TrackError> {
-        if let Some(a) = self.coefficients[k].get() {
-            return Ok(a);
-        }
-        let fit = self.geometry.fit(k)?;
-        Ok(self.coefficients[k].get_or_init(|| {
-            // Filled by `coefficients_rows`; collected rather than `vec![..]` (a zeroing calloc).
-            let mut a: Box<[[f64; NCOEF]]> = (0..self.columns).map(|_| [0.0; NCOEF]).collect();
-            fit.coefficients_rows(&self.values, self.columns, k, &mut a);
-            a
-        }))
+    /// The coefficients in arena slot `slot`, as [`ShepardField::coefficients`] returned it.
+    #[inline]
+    pub(crate) fn record(&self, slot: u32) -> &[[f64; NCOEF]] {
+        self.coefficients.record(slot)
     }
 }
 

@@ -29,7 +29,8 @@
 //!   fits as *linear operators on the data*, `a = sum_i op_i (f_i - f_k)`, each computed the
 //!   first time a query touches its node and then kept (`OnceLock`, thread-safe).
 //! - [`ShepardField`] puts value columns (node-major) on an `Arc` of a geometry and caches the
-//!   coefficients per node. A new time step on a fixed node set is
+//!   coefficients per node, in a flat arena reused from step to step (`arena.rs`: no allocation
+//!   per node, invalidated in O(1) by an epoch stamp). A new time step on a fixed node set is
 //!   [`ShepardField::with_values`], or in place [`ShepardField::set_values`] (no allocation):
 //!   no search and no factorisation is repeated.
 //! - Nodes are stored internally in Z-order (`locality.rs`) so that the ~20 fits a query reads,
@@ -66,6 +67,7 @@
 //! # Ok::<(), track::TrackError>(())
 //! ```
 
+mod arena;
 mod evaluate;
 mod field;
 mod fit;
