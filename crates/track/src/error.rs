@@ -100,6 +100,29 @@ pub enum TrackError {
         value: f64,
     },
 
+    /// A value of a column interpolated in log form is not positive.
+    #[error(
+        "value at node {node}, column {column} is {value}, but the column is interpolated in log \
+         form and must be > 0"
+    )]
+    NonPositiveLogValue {
+        /// Node index.
+        node: usize,
+        /// Column index.
+        column: usize,
+        /// The value.
+        value: f64,
+    },
+
+    /// A log column index is out of range.
+    #[error("log column {column} does not exist: the columns are 0 ..= {} ({columns})", columns - 1)]
+    LogColumn {
+        /// The index given.
+        column: usize,
+        /// Number of columns.
+        columns: usize,
+    },
+
     /// The value array does not match nodes x columns.
     #[error(
         "values have length {len}, but {nodes} nodes x {columns} columns need {expected} \

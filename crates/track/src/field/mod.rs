@@ -50,7 +50,9 @@
 //!         .map(|&xi| motion.to_absolute(xi, t))
 //!         .flat_map(|p| [-omega * p[1], omega * p[0], 0.0, -omega, omega, 0.0, 1.0])
 //!         .collect();
-//!     let stator_values = vec![0.0; 7 * stator_nodes.len()];
+//!     // At rest, viscosity 1 (a viscosity must be > 0: it is interpolated in log form).
+//!     let stator_values: Vec<f64> =
+//!         stator_nodes.iter().flat_map(|_| [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]).collect();
 //!     field.push_step(t, &[rotor_values, stator_values])?;
 //!     assert_eq!(field.times().len(), n + 1);
 //! }
@@ -71,7 +73,7 @@ mod zoned;
 pub use kinematics::{mixing_index, rotation_norm_sq, shear_rate, strain_norm_sq};
 pub use motion::{RigidMotion, Rotation};
 pub use region::{Disk, Everywhere, Region};
-pub use sample::{FlowSample, VelocityField, COLUMNS};
+pub use sample::{FlowSample, VelocityField, COLUMNS, VISCOSITY};
 pub use zone::Zone;
 pub use zoned::{GradientSource, ZonedField};
 

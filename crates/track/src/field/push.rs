@@ -2,7 +2,7 @@
 
 use std::sync::Arc;
 
-use super::sample::COLUMNS;
+use super::sample::{COLUMNS, VISCOSITY};
 use super::zoned::{Step, ZonedField};
 use crate::error::TrackError;
 use crate::shepard::ShepardField;
@@ -21,7 +21,8 @@ impl ZonedField {
     ///
     /// [`TrackError::NonFiniteTime`], [`TrackError::NonIncreasingTime`],
     /// [`TrackError::ZoneCount`], [`TrackError::ZoneValues`] (a zone's values have the wrong
-    /// length or are not finite). Every check is made before anything changes: on error the
+    /// length, are not finite, or a viscosity is not positive: it is interpolated in log form,
+    /// [`super::VISCOSITY`]). Every check is made before anything changes: on error the
     /// field is unchanged.
     pub fn push_step<V: AsRef<[f64]>>(
         &mut self,
@@ -56,8 +57,13 @@ impl ZonedField {
                 .zip(values)
                 .enumerate()
                 .map(|(z, (zone, v))| {
-                    ShepardField::new(Arc::clone(zone.geometry()), v.as_ref().to_vec(), COLUMNS)
-                        .map_err(in_zone(z))
+                    ShepardField::with_log_columns(
+                        Arc::clone(zone.geometry()),
+                        v.as_ref().to_vec(),
+                        COLUMNS,
+                        &[VISCOSITY],
+                    )
+                    .map_err(in_zone(z))
                 })
                 .collect::<Result<Vec<_>, _>>()?;
             let rotations = self.rotations_at(time);

@@ -9,6 +9,13 @@ use crate::error::TrackError;
 /// dv/dx, dv/dy, mu` (velocity m/s, gradient 1/s, viscosity Pa s), absolute-frame components.
 pub const COLUMNS: usize = 7;
 
+/// The viscosity's column. It is interpolated in log form (`mu = exp(Q[ln mu])`, see
+/// [`crate::shepard::ShepardField::with_log_columns`]): a linear interpolant of a viscosity that
+/// drops steeply (shear thinning near a rotor tip) undershoots, and about one sample in 6300 of
+/// the paper's mixer came out negative; in log form `mu > 0` always, and `mu = exp(quadratic)`
+/// is reproduced exactly. Every node's `mu` must be `> 0`. The stress `mu gdot` uses this `mu`.
+pub const VISCOSITY: usize = 6;
+
 /// The flow at one point and time.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FlowSample {

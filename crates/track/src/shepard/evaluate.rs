@@ -155,7 +155,7 @@ impl ShepardField {
         &self,
         p: [f64; 2],
         values: &mut [f64],
-        gradients: Option<&mut [[f64; 2]]>,
+        mut gradients: Option<&mut [[f64; 2]]>,
         scratch: &mut Scratch,
     ) -> Result<(), TrackError> {
         let columns = self.columns();
@@ -173,11 +173,12 @@ impl ShepardField {
             for (c, v) in values.iter_mut().enumerate() {
                 *v = self.value(nearest, c);
             }
-            if let Some(g) = gradients {
+            if let Some(g) = gradients.as_deref_mut() {
                 for (g, a) in g.iter_mut().zip(a) {
                     *g = [a[3], a[4]];
                 }
             }
+            self.undo_log(values, gradients);
             return Ok(());
         }
 
@@ -211,7 +212,6 @@ impl ShepardField {
 
         q.clear();
         q.resize(shares.len(), 0.0);
-        let mut gradients = gradients;
         for c in 0..columns {
             for (qj, s) in q.iter_mut().zip(shares.iter()) {
                 let a = &self.record(s.slot)[c];
@@ -240,6 +240,20 @@ impl ShepardField {
                 g[c] = [gx / sw, gy / sw];
             }
         }
+        self.undo_log(values, gradients);
         Ok(())
+    }
+
+    /// Log columns back to the data: `f = exp(Q_ln)`, `grad f = f grad Q_ln`.
+    fn undo_log(&self, values: &mut [f64], gradients: Option<&mut [[f64; 2]]>) {
+        let mut gradients = gradients;
+        for (c, v) in values.iter_mut().enumerate() {
+            if self.is_log(c) {
+                *v = v.exp();
+                if let Some(g) = gradients.as_deref_mut() {
+                    g[c] = [*v * g[c][0], *v * g[c][1]];
+                }
+            }
+        }
     }
 }

@@ -30,8 +30,10 @@ const GATHER_CHUNK: usize = 8192;
 pub struct ShepardField {
     geometry: Arc<ShepardGeometry>,
     columns: usize,
-    /// Node-major in the geometry's stored (Z-order) numbering.
+    /// Node-major in the geometry's stored (Z-order) numbering; `ln` of the data in log columns.
     values: Vec<f64>,
+    /// Per column: interpolated in log form.
+    log: Vec<bool>,
     coefficients: CoefficientArena,
 }
 
@@ -46,17 +48,45 @@ impl ShepardField {
         values: Vec<f64>,
         columns: usize,
     ) -> Result<Self, TrackError> {
+        Self::with_log_columns(geometry, values, columns, &[])
+    }
+
+    /// As [`ShepardField::new`], with the columns `log_columns` interpolated in log form: the
+    /// interpolant of `ln f` is built from the nodes' `ln f_k`, and a query returns
+    /// `exp(Q_ln(p))` with the gradient `exp(Q_ln) grad Q_ln`. For data that must stay positive
+    /// (a viscosity): the result is positive wherever the linear form would undershoot below zero
+    /// near a steep drop, and `f = exp(quadratic)` is reproduced to rounding. Every value of a
+    /// log column must be `> 0`.
+    ///
+    /// # Errors
+    ///
+    /// Those of [`ShepardField::new`], [`TrackError::LogColumn`] (an index `>= columns`),
+    /// [`TrackError::NonPositiveLogValue`].
+    pub fn with_log_columns(
+        geometry: Arc<ShepardGeometry>,
+        values: Vec<f64>,
+        columns: usize,
+        log_columns: &[usize],
+    ) -> Result<Self, TrackError> {
         if columns == 0 {
             return Err(TrackError::NoColumns);
         }
-        check_values(&geometry, &values, columns)?;
+        let mut log = vec![false; columns];
+        for &c in log_columns {
+            if c >= columns {
+                return Err(TrackError::LogColumn { column: c, columns });
+            }
+            log[c] = true;
+        }
+        check_values(&geometry, &values, columns, &log)?;
         let mut stored = vec![0.0; values.len()];
-        gather(geometry.order(), &values, columns, &mut stored);
+        gather(geometry.order(), &values, columns, &log, &mut stored);
         let coefficients = CoefficientArena::new(geometry.len(), columns);
         Ok(Self {
             geometry,
             columns,
             values: stored,
+            log,
             coefficients,
         })
     }
@@ -79,13 +109,30 @@ impl ShepardField {
         )
     }
 
-    /// A new interpolant on the same geometry (the same `columns`), for new values.
+    /// A new interpolant on the same geometry (the same `columns`, the same log columns), for
+    /// new values.
     ///
     /// # Errors
     ///
-    /// As [`ShepardField::new`].
+    /// As [`ShepardField::with_log_columns`].
     pub fn with_values(&self, values: Vec<f64>) -> Result<Self, TrackError> {
-        Self::new(Arc::clone(&self.geometry), values, self.columns)
+        Self::with_log_columns(
+            Arc::clone(&self.geometry),
+            values,
+            self.columns,
+            &self.log_columns(),
+        )
+    }
+
+    /// The columns interpolated in log form.
+    pub fn log_columns(&self) -> Vec<usize> {
+        (0..self.columns).filter(|&c| self.log[c]).collect()
+    }
+
+    /// Whether column `c` is interpolated in log form.
+    #[inline]
+    pub(crate) fn is_log(&self, c: usize) -> bool {
+        self.log[c]
     }
 
     /// Replaces the values in place (same geometry, same `columns`): the next time step without
@@ -95,7 +142,8 @@ impl ShepardField {
     ///
     /// # Errors
     ///
-    /// [`TrackError::ValueLength`], [`TrackError::NonFiniteValue`]; the field is then unchanged.
+    /// [`TrackError::ValueLength`], [`TrackError::NonFiniteValue`],
+    /// [`TrackError::NonPositiveLogValue`]; the field is then unchanged.
     pub fn set_values(&mut self, values: &[f64]) -> Result<(), TrackError> {
         self.check_values(values)?;
         self.overwrite_values(values);
@@ -107,9 +155,10 @@ impl ShepardField {
     ///
     /// # Errors
     ///
-    /// [`TrackError::ValueLength`], [`TrackError::NonFiniteValue`].
+    /// [`TrackError::ValueLength`], [`TrackError::NonFiniteValue`],
+    /// [`TrackError::NonPositiveLogValue`].
     pub fn check_values(&self, values: &[f64]) -> Result<(), TrackError> {
-        check_values(&self.geometry, values, self.columns)
+        check_values(&self.geometry, values, self.columns, &self.log)
     }
 
     /// [`ShepardField::set_values`] without the checks: `values` must have passed
@@ -119,6 +168,7 @@ impl ShepardField {
             self.geometry.order(),
             values,
             self.columns,
+            &self.log,
             &mut self.values,
         );
         self.coefficients.invalidate();
@@ -134,9 +184,15 @@ impl ShepardField {
         self.columns
     }
 
-    /// The value of column `c` at node `k` (the caller's numbering).
+    /// The value of column `c` at node `k` (the caller's numbering); for a log column
+    /// `exp(ln f_k)`, which may differ from `f_k` in the last bit.
     pub fn node_value(&self, k: usize, c: usize) -> f64 {
-        self.value(self.geometry.stored_index(k), c)
+        let v = self.value(self.geometry.stored_index(k), c);
+        if self.log[c] {
+            v.exp()
+        } else {
+            v
+        }
     }
 
     /// Computes the nodal coefficients of every node now (in parallel).
@@ -152,7 +208,7 @@ impl ShepardField {
         )
     }
 
-    /// The value of column `c` at stored node `k`.
+    /// The stored value of column `c` at stored node `k` (`ln f` in a log column).
     #[inline]
     pub(crate) fn value(&self, k: usize, c: usize) -> f64 {
         self.values[k * self.columns + c]
@@ -176,12 +232,14 @@ impl ShepardField {
     }
 }
 
-/// Checks that `values` holds `geometry.len() * columns` finite numbers; a non-finite one is
-/// reported by the caller's node index (the lowest, whatever the thread count).
+/// Checks that `values` holds `geometry.len() * columns` finite numbers, positive in the `log`
+/// columns; a bad one is reported by the caller's node index (the lowest, whatever the thread
+/// count).
 fn check_values(
     geometry: &ShepardGeometry,
     values: &[f64],
     columns: usize,
+    log: &[bool],
 ) -> Result<(), TrackError> {
     let expected = geometry.len() * columns;
     if values.len() != expected {
@@ -195,17 +253,29 @@ fn check_values(
     // Chunks checked with a tight loop each: a per-element parallel search costs more than the
     // check itself on millions of values.
     let chunk = GATHER_CHUNK * columns;
+    let any_log = log.iter().any(|&l| l);
+    let bad_log = |row: &[f64]| row.iter().zip(log).any(|(x, &l)| l && *x <= 0.0);
     let bad = values
         .par_chunks(chunk)
         .enumerate()
         .find_map_first(|(c, v)| {
-            if v.iter().all(|x| x.is_finite()) {
+            let fine = v.iter().all(|x| x.is_finite())
+                && !(any_log && v.chunks_exact(columns).any(bad_log));
+            if fine {
                 return None;
             }
-            v.iter().position(|x| !x.is_finite()).map(|i| c * chunk + i)
+            v.iter()
+                .enumerate()
+                .position(|(i, x)| !x.is_finite() || (log[i % columns] && *x <= 0.0))
+                .map(|i| c * chunk + i)
         });
     match bad {
-        Some(i) => Err(TrackError::NonFiniteValue {
+        Some(i) if !values[i].is_finite() => Err(TrackError::NonFiniteValue {
+            node: i / columns,
+            column: i % columns,
+            value: values[i],
+        }),
+        Some(i) => Err(TrackError::NonPositiveLogValue {
             node: i / columns,
             column: i % columns,
             value: values[i],
@@ -214,15 +284,19 @@ fn check_values(
     }
 }
 
-/// Copies caller-ordered node-major `values` into storage order: `out` row `i` is the row of
-/// caller node `order[i]`.
-fn gather(order: &[u32], values: &[f64], columns: usize, out: &mut [f64]) {
+/// Copies caller-ordered node-major `values` into storage order, taking `ln` in the `log`
+/// columns: `out` row `i` is the row of caller node `order[i]`.
+fn gather(order: &[u32], values: &[f64], columns: usize, log: &[bool], out: &mut [f64]) {
+    let log_columns: Vec<usize> = (0..columns).filter(|&c| log[c]).collect();
     out.par_chunks_mut(GATHER_CHUNK * columns)
         .zip(order.par_chunks(GATHER_CHUNK))
         .for_each(|(out, order)| {
             for (row, &k) in out.chunks_exact_mut(columns).zip(order) {
                 let k = k as usize;
                 row.copy_from_slice(&values[k * columns..(k + 1) * columns]);
+                for &c in &log_columns {
+                    row[c] = row[c].ln();
+                }
             }
         });
 }

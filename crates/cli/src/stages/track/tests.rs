@@ -191,18 +191,15 @@ fn mixer_tracers_stay_in_the_fluid() {
     }
     println!(
         "mixer: {} tracers x {n} records, {} put-backs, {negative} samples with a negative \
-         interpolated viscosity",
+         stress",
         h.tracers,
         h.put_backs()
     );
     assert_eq!(outside, 0);
     assert_eq!(h.projections.len(), h.tracers);
-    // The interpolated viscosity column can overshoot below zero where mu falls steeply (a
-    // quadratic Shepard fit is not positivity preserving): rare, but not never.
-    assert!(
-        100 * negative < h.tracers * n,
-        "{negative} negative stresses"
-    );
+    // The viscosity is interpolated in log form, so it is positive at every sample (the linear
+    // form gave about 1 negative sample in 6300 here, where mu falls steeply).
+    assert_eq!(negative, 0, "{negative} negative stresses");
 }
 
 /// The half-turn repetition on the real mixer mesh: the values of the flow at t = 0, each rotor

@@ -1,5 +1,6 @@
 //! Interpolation in time between the two kept steps, in a fast-turning rotor zone and in the
-//! stator: values linear in time and quadratic in space are reproduced exactly at every
+//! stator: values linear in time and quadratic in space (the viscosity: linear in time, its log
+//! quadratic in space, as it is interpolated in log form) are reproduced exactly at every
 //! intermediate time, if and only if the blending is done in the zone frame.
 
 use crate::field::{
@@ -12,7 +13,7 @@ const OMEGA: f64 = 3.0;
 const DT: f64 = 0.1;
 
 /// A zone-frame flow linear in t and quadratic in xi (relative to the origin): velocity
-/// `w(xi, t)`, its exact gradient, and a viscosity `1 + xi_x^2 + t`.
+/// `w(xi, t)`, its exact gradient, and a viscosity `(1 + t) exp(xi_x^2 / 2 - 0.3 xi_x xi_y)`.
 fn zone_frame(xi: [f64; 2], t: f64) -> FlowSample {
     let (x, y) = (xi[0], xi[1]);
     let (a, b) = (1.0 + 0.5 * t, -0.3 + t);
@@ -25,7 +26,7 @@ fn zone_frame(xi: [f64; 2], t: f64) -> FlowSample {
             [a * (2.0 * x - 0.5 * y), a * (-0.5 * x) + b],
             [a * 0.7 + b * y, a * (-0.4 * y) + b * x],
         ],
-        viscosity: 1.0 + x * x + t,
+        viscosity: (1.0 + t) * (0.5 * x * x - 0.3 * x * y).exp(),
     }
 }
 

@@ -3,6 +3,7 @@
 mod continuity;
 mod degenerate;
 mod franke;
+mod log_form;
 mod reproduction;
 mod threads;
 
