@@ -114,6 +114,15 @@ pub enum TrackError {
         value: f64,
     },
 
+    /// Put-back counts for a different number of tracers.
+    #[error("{got} put-back counts for {tracers} tracers")]
+    ProjectionCount {
+        /// Tracers.
+        tracers: usize,
+        /// Counts given.
+        got: usize,
+    },
+
     /// A log column index is out of range.
     #[error("log column {column} does not exist: the columns are 0 ..= {} ({columns})", columns - 1)]
     LogColumn {

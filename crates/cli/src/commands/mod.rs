@@ -82,6 +82,10 @@ enum Command {
         /// Output HDF5 file (also NAME-trajectories.png and NAME-stress.png).
         #[arg(long, short, default_value = "track.h5")]
         out: PathBuf,
+        /// With --flow: checkpoint into NAME.h5.parts/ every this many seconds (0: every
+        /// record); a rerun after an interruption continues from the last checkpoint.
+        #[arg(long, default_value_t = crate::stages::track::stage::CHECKPOINT_SECONDS)]
+        checkpoint_seconds: f64,
     },
     /// Several breakup-frequency tables in one figure (the paper's Fig. 10 bottom: n = 0.2, 0.4
     /// and 0.8 overlaid).
@@ -343,9 +347,18 @@ fn run_command(cli: Cli) -> Result<()> {
         Command::FptFigure { files, labels, out } => {
             fpt_figure::fpt_figure_command(&files, &labels, &out, quiet)
         }
-        Command::Track { case, flow, out } => {
-            track::track_command(&load_case(case.as_deref())?, flow.as_deref(), &out, quiet)
-        }
+        Command::Track {
+            case,
+            flow,
+            out,
+            checkpoint_seconds,
+        } => track::track_command(
+            &load_case(case.as_deref())?,
+            flow.as_deref(),
+            &out,
+            quiet,
+            crate::stages::track::stage::TrackRunOptions { checkpoint_seconds },
+        ),
     }
 }
 

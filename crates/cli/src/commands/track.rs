@@ -5,7 +5,7 @@ use std::path::Path;
 use anyhow::Result;
 
 use crate::case::Case;
-use crate::stages::track::stage::{figure_path, run_stage};
+use crate::stages::track::stage::{figure_path, run_stage_with, TrackRunOptions};
 
 /// The progress bar of a tracking run (hidden when `quiet`).
 fn bar(quiet: bool) -> indicatif::ProgressBar {
@@ -21,10 +21,17 @@ fn bar(quiet: bool) -> indicatif::ProgressBar {
     bar
 }
 
-/// `dispmix track`: runs the stage, writes `out` and prints a summary.
-pub fn track_command(case: &Case, flow: Option<&Path>, out: &Path, quiet: bool) -> Result<()> {
+/// `dispmix track`: runs the stage (resuming from its checkpoints), writes `out` and prints a
+/// summary.
+pub fn track_command(
+    case: &Case,
+    flow: Option<&Path>,
+    out: &Path,
+    quiet: bool,
+    options: TrackRunOptions,
+) -> Result<()> {
     let bar = bar(quiet);
-    let outcome = run_stage(case, flow, out, &bar);
+    let outcome = run_stage_with(case, flow, out, &bar, options);
     bar.finish_and_clear();
     let outcome = outcome?;
     if quiet {
@@ -49,6 +56,12 @@ pub fn track_command(case: &Case, flow: Option<&Path>, out: &Path, quiet: bool) 
         outcome.seconds,
         1e3 * outcome.seconds / h.samples() as f64
     );
+    if outcome.resumed > 0 {
+        println!(
+            "track: resumed after {} records from the checkpoints of an interrupted run",
+            outcome.resumed
+        );
+    }
     println!(
         "wrote {}, {} and {}",
         out.display(),

@@ -13,6 +13,7 @@ pub mod flow;
 mod fpt;
 mod pbe;
 mod track;
+mod track_parts;
 
 use std::path::{Path, PathBuf};
 
@@ -28,6 +29,7 @@ pub use self::pbe::{read_pbe, write_pbe, StoredPbeRun};
 pub use self::track::{
     read_stress_histories, write_track, write_track_run, StressHistories, TrackTable,
 };
+pub use self::track_parts::{read_track_part, track_part_path, write_track_part, TrackPart};
 
 use crate::error::InputError;
 

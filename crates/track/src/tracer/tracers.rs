@@ -57,6 +57,23 @@ impl Tracers {
         })
     }
 
+    /// The same tracers with the put-back counts `projections` (one per tracer): to continue a
+    /// run from a checkpoint of [`Tracers::positions`] and [`Tracers::projections`].
+    ///
+    /// # Errors
+    ///
+    /// [`TrackError::ProjectionCount`] when the lengths differ.
+    pub fn with_projections(mut self, projections: Vec<u32>) -> Result<Self, TrackError> {
+        if projections.len() != self.positions.len() {
+            return Err(TrackError::ProjectionCount {
+                tracers: self.positions.len(),
+                got: projections.len(),
+            });
+        }
+        self.projections = projections;
+        Ok(self)
+    }
+
     /// `count` tracers uniformly at random in the fluid at time `t` (seeded; `seed.rs`).
     ///
     /// # Errors

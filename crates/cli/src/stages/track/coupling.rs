@@ -2,6 +2,8 @@
 //! in its own frame, and the loop that feeds it flow steps (stored or freshly solved) while the
 //! tracers advance on a uniform record grid.
 
+use std::cell::Cell;
+
 use anyhow::{bail, Result};
 use flow::mesh::Point;
 use track::field::{Disk, RigidMotion, Zone, ZonedField};
@@ -180,6 +182,46 @@ pub struct TrackPlan {
     pub samples: usize,
 }
 
+/// Where a tracking run continues from a checkpoint: the records done and the state after them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TrackResume {
+    /// Records done: the run continues with this record.
+    pub records: usize,
+    /// Their positions, m, tracer-major `(N, records, 2)`.
+    pub position: Vec<f64>,
+    /// Their stresses, Pa, `(N, records)`.
+    pub stress: Vec<f64>,
+    /// Their mixing indices, `(N, records)`.
+    pub mixing: Vec<f64>,
+    /// The tracers at record `records`' time (positions and put-back counts).
+    pub tracers: Tracers,
+    /// Flow steps pushed so far: the caller's `next` must start at flow step
+    /// `pushed - min(pushed, 2)` (the field's window is refilled with the last two).
+    pub pushed: usize,
+    /// The first record's time, s.
+    pub t0: f64,
+}
+
+impl TrackResume {
+    /// The index of the first flow step `next` must give when resuming from here.
+    pub fn first_flow_step(&self) -> usize {
+        self.pushed - self.pushed.min(2)
+    }
+}
+
+/// A run between two records, as a checkpoint sees it.
+#[derive(Debug)]
+pub struct TrackPoint<'a> {
+    /// Records done (`0..records` are filled in `histories`).
+    pub records: usize,
+    /// The histories so far (later records not yet filled).
+    pub histories: &'a TrackHistories,
+    /// The tracers at record `records`' time.
+    pub tracers: &'a Tracers,
+    /// Flow steps pushed so far.
+    pub pushed: usize,
+}
+
 /// Advances `plan.tracers` through `field` fed by `next` (flow steps in increasing time), one
 /// record every `plan.dt` from the first step's time on; `progress(n)` after record n.
 ///
@@ -194,11 +236,31 @@ pub struct TrackPlan {
 /// `next`'s errors; the flow ending before the last record; the tracker's errors (a tracer
 /// outside every zone's data, a failed put-back).
 pub fn track(
+    field: ZonedField,
+    domain: &TrackDomain,
+    plan: TrackPlan,
+    next: impl FnMut() -> Result<Option<FlowValues>>,
+    progress: impl FnMut(usize),
+) -> Result<TrackHistories> {
+    track_resumable(field, domain, plan, next, progress, None, |_| Ok(()))
+}
+
+/// [`track`], continuing from `resume` (then `plan.tracers` is ignored and `next` starts at
+/// [`TrackResume::first_flow_step`]), and calling `checkpoint` after every record but the last,
+/// with everything a later run needs to continue from there. The result does not depend on where
+/// a run was resumed: the field holds the same two flow steps, the tracers the same numbers.
+///
+/// # Errors
+///
+/// Those of [`track`]; a `resume` that does not fit the plan; `checkpoint`'s errors.
+pub fn track_resumable(
     mut field: ZonedField,
     domain: &TrackDomain,
     plan: TrackPlan,
     mut next: impl FnMut() -> Result<Option<FlowValues>>,
     mut progress: impl FnMut(usize),
+    resume: Option<TrackResume>,
+    mut checkpoint: impl FnMut(&TrackPoint) -> Result<()>,
 ) -> Result<TrackHistories> {
     let TrackPlan {
         mut tracers,
@@ -209,20 +271,41 @@ pub fn track(
     if samples < 2 {
         bail!("a tracking run needs at least 2 records, got {samples}");
     }
-    let mut pushed = 0;
+    let pushed = Cell::new(resume.as_ref().map_or(0, |r| r.first_flow_step()));
     let mut push = |field: &mut ZonedField| -> Result<bool> {
         let Some((time, values)) = next()? else {
             return Ok(false);
         };
         let flat: Vec<&[f64]> = values.iter().map(|v| v.as_flattened()).collect();
         field.push_step(time, &flat)?;
-        pushed += 1;
+        pushed.set(pushed.get() + 1);
         Ok(true)
     };
-    if !push(&mut field)? {
-        bail!("the flow has no step");
-    }
-    let t0 = field.latest_time().expect("one step");
+    let (t0, first_record) = match &resume {
+        None => {
+            if !push(&mut field)? {
+                bail!("the flow has no step");
+            }
+            (field.latest_time().expect("one step"), 0)
+        }
+        Some(r) => {
+            if r.records == 0 || r.records >= samples || r.tracers.len() != tracers.len() {
+                bail!(
+                    "the checkpoint ({} records of {} tracers) does not fit the run ({samples} \
+                     records of {} tracers)",
+                    r.records,
+                    r.tracers.len(),
+                    tracers.len()
+                );
+            }
+            for _ in r.first_flow_step()..r.pushed {
+                if !push(&mut field)? {
+                    bail!("the flow ends before the checkpoint's flow steps");
+                }
+            }
+            (r.t0, r.records)
+        }
+    };
     let n = tracers.len();
     let mut out = TrackHistories {
         time: (0..samples).map(|k| t0 + k as f64 * dt).collect(),
@@ -234,6 +317,20 @@ pub fn track(
         projections: Vec::new(),
         flow_steps: 0,
     };
+    if let Some(r) = resume {
+        let m = r.records;
+        if r.stress.len() != n * m || r.mixing.len() != n * m || r.position.len() != n * m * 2 {
+            bail!("the checkpoint's histories do not hold {m} records of {n} tracers");
+        }
+        for i in 0..n {
+            let (a, b) = (i * samples, i * m);
+            out.stress[a..a + m].copy_from_slice(&r.stress[b..b + m]);
+            out.mixing[a..a + m].copy_from_slice(&r.mixing[b..b + m]);
+            out.position[2 * a..2 * (a + m)].copy_from_slice(&r.position[2 * b..2 * (b + m)]);
+        }
+        tracers = r.tracers;
+        progress(m);
+    }
     let store = |k: usize, r: &StepRecord, out: &mut TrackHistories| {
         for i in 0..n {
             out.stress[i * samples + k] = r.stress[i];
@@ -242,7 +339,7 @@ pub fn track(
             out.position[(i * samples + k) * 2 + 1] = r.positions[i][1];
         }
     };
-    for k in 0..samples - 1 {
+    for k in first_record..samples - 1 {
         let (mut t, target) = (out.time[k], out.time[k + 1]);
         let mut first = None;
         while t < target {
@@ -262,11 +359,19 @@ pub fn track(
         }
         store(k, &first.expect("t < target once"), &mut out);
         progress(k + 1);
+        if k + 1 < samples - 1 {
+            checkpoint(&TrackPoint {
+                records: k + 1,
+                histories: &out,
+                tracers: &tracers,
+                pushed: pushed.get(),
+            })?;
+        }
     }
     let last = tracers.sample(&field, out.time[samples - 1])?;
     store(samples - 1, &last, &mut out);
     progress(samples);
     out.projections = tracers.projections().to_vec();
-    out.flow_steps = pushed;
+    out.flow_steps = pushed.get();
     Ok(out)
 }

@@ -25,7 +25,8 @@ use flow::solver::QuasiSteadySolver;
 use track::tracer::{Scheme, TracerParams, Tracers};
 
 pub use coupling::{
-    track, zoned_field, FlowValues, InterfaceCircle, TrackDomain, TrackHistories, TrackPlan,
+    track, track_resumable, zoned_field, FlowValues, InterfaceCircle, TrackDomain, TrackHistories,
+    TrackPlan, TrackPoint, TrackResume,
 };
 pub use domain::{MixerDomain, ROTOR_WINDOW};
 pub use periodic::ZoneTurn;
@@ -185,7 +186,38 @@ pub fn run_stored(
     domain: &TrackDomain,
     period: Option<f64>,
     progress: impl FnMut(usize),
+    start: impl FnMut(usize),
+) -> Result<TrackHistories> {
+    run_stored_resumable(
+        settings,
+        file,
+        domain,
+        period,
+        progress,
+        start,
+        None,
+        |_| Ok(()),
+    )
+}
+
+/// [`run_stored`], continuing from `resume` (made by `checkpoint` in an earlier run of the same
+/// settings and file) and calling `checkpoint` after every record but the last
+/// ([`track_resumable`]): the histories are the same bit for bit whether or where the run was
+/// interrupted.
+///
+/// # Errors
+///
+/// Those of [`run_stored`] and [`track_resumable`].
+#[allow(clippy::too_many_arguments)]
+pub fn run_stored_resumable(
+    settings: &TrackSettings,
+    file: &FlowFile,
+    domain: &TrackDomain,
+    period: Option<f64>,
+    progress: impl FnMut(usize),
     mut start: impl FnMut(usize),
+    resume: Option<TrackResume>,
+    checkpoint: impl FnMut(&TrackPoint) -> Result<()>,
 ) -> Result<TrackHistories> {
     let times = file.times().to_vec();
     if times.is_empty() {
@@ -212,7 +244,7 @@ pub fn run_stored(
     let field = zoned_field(zones, &stored_interfaces(file))?;
     let tracers = settings.seed_tracers(domain, times[0])?;
     start(samples);
-    let mut index = 0;
+    let mut index = resume.as_ref().map_or(0, TrackResume::first_flow_step);
     let next = || -> Result<Option<FlowValues>> {
         let (cycle, s) = (index / times.len(), index % times.len());
         index += 1;
@@ -233,12 +265,14 @@ pub fn run_stored(
         };
         Ok(Some((step.time + shift, values)))
     };
-    track(
+    track_resumable(
         field,
         domain,
         settings.plan(tracers, dt, samples),
         next,
         progress,
+        resume,
+        checkpoint,
     )
 }
 

@@ -8,13 +8,16 @@ use anyhow::{Context, Result};
 use flow::solver::QuasiSteadySolver;
 use track::tracer::Annulus;
 
-use super::{run_in_process, run_stored, MixerDomain, TrackDomain, TrackHistories, TrackSettings};
+use super::{
+    run_in_process, run_stored_resumable, MixerDomain, TrackDomain, TrackHistories, TrackPoint,
+    TrackResume, TrackSettings,
+};
 use crate::cache::Fingerprint;
 use crate::case::Case;
 use crate::error::InputError;
 use crate::stages::flow::{FlowSettings, Geometry, Mode};
 use crate::store::flow::FlowFile;
-use crate::store::{self, TrackTable};
+use crate::store::{self, TrackPart, TrackTable};
 
 /// The fluid region of a flow geometry.
 ///
@@ -92,13 +95,35 @@ pub struct TrackOutcome {
     pub histories: Option<TrackHistories>,
     /// Wall time of the tracking, s.
     pub seconds: f64,
+    /// Records taken from the checkpoints of an interrupted run (0: a fresh run).
+    pub resumed: usize,
     /// "stored" or "in-process".
     pub source: &'static str,
 }
 
+/// How often a tracking run through a flow file checkpoints by default, s.
+pub const CHECKPOINT_SECONDS: f64 = 30.0;
+
+/// Options of a tracking run that do not change its results.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrackRunOptions {
+    /// A run through a flow file writes a checkpoint into `NAME.h5.parts/` when at least this
+    /// long has passed since the last one, s (0: after every record; default
+    /// [`CHECKPOINT_SECONDS`]).
+    pub checkpoint_seconds: f64,
+}
+
+impl Default for TrackRunOptions {
+    fn default() -> Self {
+        Self {
+            checkpoint_seconds: CHECKPOINT_SECONDS,
+        }
+    }
+}
+
 /// Runs the tracking stage of `case` through the flow file `flow` (or, without one, beside the
 /// quasi-steady solver of the case's `[flow]` section) and writes `out` atomically with the
-/// stage fingerprint; `bar` shows the records done.
+/// stage fingerprint; `bar` shows the records done. Default options ([`run_stage_with`]).
 ///
 /// # Errors
 ///
@@ -110,6 +135,35 @@ pub fn run_stage(
     out: &Path,
     bar: &indicatif::ProgressBar,
 ) -> Result<TrackOutcome> {
+    run_stage_with(case, flow, out, bar, TrackRunOptions::default())
+}
+
+/// [`run_stage`] with `options`.
+///
+/// Through a flow file the run is resumable: it checkpoints into `NAME.h5.parts/` (a
+/// `fingerprint` file and `part_NNNNNN.h5` files, each a block of records and the tracers after
+/// it, written atomically), and a later run with the same fingerprint continues after the last
+/// part; the finished file is the same bit for bit, and the folder is removed once it is written.
+/// A run beside the solver is not checkpointed (its warm starts are not reproducible across a
+/// restart).
+///
+/// # Errors
+///
+/// As [`run_stage`]; a `checkpoint_seconds` that is negative or not finite; unreadable parts.
+pub fn run_stage_with(
+    case: &Case,
+    flow: Option<&Path>,
+    out: &Path,
+    bar: &indicatif::ProgressBar,
+    options: TrackRunOptions,
+) -> Result<TrackOutcome> {
+    if !(options.checkpoint_seconds.is_finite() && options.checkpoint_seconds >= 0.0) {
+        return Err(InputError::new(format!(
+            "--checkpoint-seconds: must be >= 0 s, got {}",
+            options.checkpoint_seconds
+        ))
+        .into());
+    }
     let settings = TrackSettings::resolve(&case.track)?;
     let fingerprint = fingerprint(case, flow)?;
     let source = if flow.is_some() {
@@ -122,24 +176,31 @@ pub fn run_stage(
             cached: true,
             histories: None,
             seconds: 0.0,
+            resumed: 0,
             source,
         });
     }
     let started = Instant::now();
     let progress = |n: usize| bar.set_position(n as u64);
     let start = |len: usize| bar.set_length(len as u64);
+    let mut resumed = 0;
     let (histories, domain) = match flow {
         Some(path) => {
             let file = FlowFile::open(path)?;
             let flow_settings = flow_settings_of(&file)?;
             let domain = domain_of(&flow_settings.geometry)?;
-            let h = run_stored(
+            let parts = Checkpoints::open(out, &fingerprint, &case.to_toml())?;
+            let resume = parts.resume(&settings, &domain)?;
+            resumed = resume.as_ref().map_or(0, |r| r.records);
+            let h = run_stored_resumable(
                 &settings,
                 &file,
                 &domain,
                 period_of(&flow_settings),
                 progress,
                 start,
+                resume,
+                parts.writer(options.checkpoint_seconds),
             )?;
             (h, domain)
         }
@@ -185,13 +246,149 @@ pub fn run_stage(
             },
         )
     })?;
+    let parts = checkpoint_dir(out);
+    if parts.exists() {
+        std::fs::remove_dir_all(&parts)
+            .with_context(|| format!("cannot remove {}", parts.display()))?;
+    }
     draw_figures(&histories, &domain, out)?;
     Ok(TrackOutcome {
         cached: false,
         histories: Some(histories),
         seconds,
+        resumed,
         source,
     })
+}
+
+/// The checkpoint folder of `out`: `NAME.h5.parts`.
+pub fn checkpoint_dir(out: &Path) -> std::path::PathBuf {
+    crate::stages::flow::parts_dir(out)
+}
+
+/// The checkpoints of one tracking run: its parts folder, cleared unless it holds this run's
+/// fingerprint.
+struct Checkpoints {
+    dir: std::path::PathBuf,
+    case_toml: String,
+    parts: Vec<TrackPart>,
+}
+
+impl Checkpoints {
+    /// Opens (keeps, or clears and starts) the parts folder of `out` for `fingerprint`, and reads
+    /// the contiguous run of parts from record 0.
+    fn open(out: &Path, fingerprint: &str, case_toml: &str) -> Result<Self> {
+        let dir = checkpoint_dir(out);
+        let fp_file = dir.join("fingerprint");
+        let keep = std::fs::read_to_string(&fp_file).ok().as_deref() == Some(fingerprint);
+        if !keep {
+            if dir.exists() {
+                std::fs::remove_dir_all(&dir)
+                    .with_context(|| format!("cannot clear {}", dir.display()))?;
+            }
+            std::fs::create_dir_all(&dir)
+                .with_context(|| format!("cannot create {}", dir.display()))?;
+            store::write_text_atomically(&fp_file, fingerprint)?;
+        }
+        let mut parts = Vec::new();
+        let mut from = 0;
+        while let Some(part) = store::read_track_part(&dir, from)? {
+            from = part.to;
+            parts.push(part);
+        }
+        Ok(Self {
+            dir,
+            case_toml: case_toml.to_string(),
+            parts,
+        })
+    }
+
+    /// Where the run continues: the records of every part and the last part's tracers (checked
+    /// to be in the fluid at their time).
+    fn resume(
+        &self,
+        settings: &TrackSettings,
+        domain: &TrackDomain,
+    ) -> Result<Option<TrackResume>> {
+        let Some(last) = self.parts.last() else {
+            return Ok(None);
+        };
+        let (n, m) = (settings.tracers, last.to);
+        if last.projections.len() != n {
+            anyhow::bail!(
+                "{}: the checkpoint holds {} tracers, the case {n}",
+                self.dir.display(),
+                last.projections.len()
+            );
+        }
+        let (mut position, mut stress, mut mixing) =
+            (vec![0.0; n * m * 2], vec![0.0; n * m], vec![0.0; n * m]);
+        for p in &self.parts {
+            let w = p.to - p.from;
+            for i in 0..n {
+                let (a, b) = (i * m + p.from, i * w);
+                stress[a..a + w].copy_from_slice(&p.stress[b..b + w]);
+                mixing[a..a + w].copy_from_slice(&p.mixing[b..b + w]);
+                position[2 * a..2 * (a + w)].copy_from_slice(&p.position[2 * b..2 * (b + w)]);
+            }
+        }
+        let tracers = track::tracer::Tracers::new(last.tracers.clone(), domain, last.time)?
+            .with_projections(last.projections.clone())?;
+        Ok(Some(TrackResume {
+            records: m,
+            position,
+            stress,
+            mixing,
+            tracers,
+            pushed: last.pushed,
+            t0: last.t0,
+        }))
+    }
+
+    /// The checkpoint callback: writes the records since the last part, and the state, when
+    /// `seconds` have passed since the last write.
+    fn writer(self, seconds: f64) -> impl FnMut(&TrackPoint) -> Result<()> {
+        let mut written = self.parts.last().map_or(0, |p| p.to);
+        let mut last = Instant::now();
+        move |point: &TrackPoint| {
+            if last.elapsed().as_secs_f64() < seconds || point.records <= written {
+                return Ok(());
+            }
+            let h = point.histories;
+            let (s, n, from, to) = (h.samples(), h.tracers, written, point.records);
+            let w = to - from;
+            let (mut position, mut stress, mut mixing) = (
+                Vec::with_capacity(n * w * 2),
+                Vec::with_capacity(n * w),
+                Vec::with_capacity(n * w),
+            );
+            for i in 0..n {
+                let a = i * s + from;
+                stress.extend_from_slice(&h.stress[a..a + w]);
+                mixing.extend_from_slice(&h.mixing[a..a + w]);
+                position.extend_from_slice(&h.position[2 * a..2 * (a + w)]);
+            }
+            store::write_track_part(
+                &self.dir,
+                &self.case_toml,
+                &TrackPart {
+                    from,
+                    to,
+                    position,
+                    stress,
+                    mixing,
+                    tracers: point.tracers.positions().to_vec(),
+                    projections: point.tracers.projections().to_vec(),
+                    pushed: point.pushed,
+                    t0: h.time[0],
+                    time: h.time[to],
+                },
+            )?;
+            written = to;
+            last = Instant::now();
+            Ok(())
+        }
+    }
 }
 
 /// `NAME-what.png` beside `out`.
