@@ -26,6 +26,9 @@ pub(crate) struct GivensQr {
     r: [[f64; NCOEF]; NCOEF],
     qtb: [[f64; LMAX]; NCOEF],
     m: usize,
+    /// Right-hand sides `0..used` may be nonzero in `qtb`; the others are exactly zero (no
+    /// equation has touched them), so a rotation leaves them zero and skips them.
+    used: usize,
 }
 
 impl GivensQr {
@@ -36,6 +39,7 @@ impl GivensQr {
             r: [[0.0; NCOEF]; NCOEF],
             qtb: [[0.0; LMAX]; NCOEF],
             m,
+            used: 0,
         }
     }
 
@@ -46,7 +50,11 @@ impl GivensQr {
         let mut b = [0.0; LMAX];
         if let Some((slot, value)) = rhs {
             b[slot] = value;
+            self.used = self.used.max(slot + 1);
         }
+        // In slot order (as `assemble` adds them) slot i rotates i + 1 columns, not m: the
+        // fit costs about half the rotations, with the same numbers.
+        let used = self.used;
         for j in 0..NCOEF {
             if row[j] == 0.0 {
                 continue;
@@ -57,7 +65,7 @@ impl GivensQr {
             self.r[j][j] = r;
             row[j] = 0.0;
             let pairs = self.r[j][j + 1..].iter_mut().zip(&mut row[j + 1..]);
-            let rhs_pairs = self.qtb[j][..self.m].iter_mut().zip(&mut b[..self.m]);
+            let rhs_pairs = self.qtb[j][..used].iter_mut().zip(&mut b[..used]);
             for (x, y) in pairs.chain(rhs_pairs) {
                 (*x, *y) = (c * *x + s * *y, -s * *x + c * *y);
             }
