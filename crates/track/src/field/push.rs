@@ -74,12 +74,13 @@ impl ZonedField {
             });
             return Ok(());
         }
-        for (z, (field, v)) in self.steps[0].fields.iter().zip(values).enumerate() {
-            field.check_values(v.as_ref()).map_err(in_zone(z))?;
+        // Checked and copied in one pass per zone, made current only once every zone passed.
+        for (z, (field, v)) in self.steps[0].fields.iter_mut().zip(values).enumerate() {
+            field.stage_values(v.as_ref()).map_err(in_zone(z))?;
         }
         let mut oldest = self.steps.remove(0);
-        for (field, v) in oldest.fields.iter_mut().zip(values) {
-            field.overwrite_values(v.as_ref());
+        for field in oldest.fields.iter_mut() {
+            field.commit_staged();
         }
         oldest.time = time;
         oldest.rotations = self.rotations_at(time);

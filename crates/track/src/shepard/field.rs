@@ -34,6 +34,9 @@ pub struct ShepardField {
     values: Vec<f64>,
     /// Per column: interpolated in log form.
     log: Vec<bool>,
+    /// The next step's values, checked and in storage order, until [`ShepardField::commit_staged`]
+    /// swaps them in (empty until the first [`ShepardField::stage_values`]).
+    staged: Vec<f64>,
     coefficients: CoefficientArena,
 }
 
@@ -87,6 +90,7 @@ impl ShepardField {
             columns,
             values: stored,
             log,
+            staged: Vec::new(),
             coefficients,
         })
     }
@@ -135,18 +139,20 @@ impl ShepardField {
         self.log[c]
     }
 
-    /// Replaces the values in place (same geometry, same `columns`): the next time step without
-    /// allocating a new value array or a new coefficient cache. Every cached nodal coefficient is
-    /// invalidated (in O(1): the arena's epoch advances), to be recomputed on first use from the
-    /// new values; the results are identical to those of [`ShepardField::with_values`].
+    /// Replaces the values in place (same geometry, same `columns`): the next time step without a
+    /// new coefficient cache, and without a new value array after the first call (the values are
+    /// checked and copied into a spare buffer in one pass, which is then swapped in). Every cached
+    /// nodal coefficient is invalidated (in O(1): the arena's epoch advances), to be recomputed on
+    /// first use from the new values; the results are identical to those of
+    /// [`ShepardField::with_values`].
     ///
     /// # Errors
     ///
     /// [`TrackError::ValueLength`], [`TrackError::NonFiniteValue`],
     /// [`TrackError::NonPositiveLogValue`]; the field is then unchanged.
     pub fn set_values(&mut self, values: &[f64]) -> Result<(), TrackError> {
-        self.check_values(values)?;
-        self.overwrite_values(values);
+        self.stage_values(values)?;
+        self.commit_staged();
         Ok(())
     }
 
@@ -161,16 +167,46 @@ impl ShepardField {
         check_values(&self.geometry, values, self.columns, &self.log)
     }
 
-    /// [`ShepardField::set_values`] without the checks: `values` must have passed
-    /// [`ShepardField::check_values`].
-    pub(crate) fn overwrite_values(&mut self, values: &[f64]) {
-        gather(
+    /// The first half of [`ShepardField::set_values`]: checks `values` and copies them into a
+    /// spare buffer in storage order (`ln` in log columns), in one pass over them, without
+    /// changing what the field evaluates. [`ShepardField::commit_staged`] then makes them
+    /// current; a caller replacing several fields stages them all first.
+    ///
+    /// # Errors
+    ///
+    /// As [`ShepardField::check_values`] (the same error for the same values).
+    pub(crate) fn stage_values(&mut self, values: &[f64]) -> Result<(), TrackError> {
+        let expected = self.geometry.len() * self.columns;
+        if values.len() != expected {
+            return Err(TrackError::ValueLength {
+                len: values.len(),
+                nodes: self.geometry.len(),
+                columns: self.columns,
+                expected,
+            });
+        }
+        if self.staged.len() != expected {
+            self.staged = vec![0.0; expected];
+        }
+        let bad = gather_checked(
             self.geometry.order(),
             values,
             self.columns,
             &self.log,
-            &mut self.values,
+            &mut self.staged,
         );
+        match bad {
+            Some(i) => Err(bad_value(values, i, self.columns)),
+            None => Ok(()),
+        }
+    }
+
+    /// Makes the values of the last successful [`ShepardField::stage_values`] current: every
+    /// cached nodal coefficient is invalidated (in O(1): the arena's epoch advances), to be
+    /// recomputed on first use; the results are identical to those of
+    /// [`ShepardField::with_values`].
+    pub(crate) fn commit_staged(&mut self) {
+        std::mem::swap(&mut self.values, &mut self.staged);
         self.coefficients.invalidate();
     }
 
@@ -270,18 +306,64 @@ fn check_values(
                 .map(|i| c * chunk + i)
         });
     match bad {
-        Some(i) if !values[i].is_finite() => Err(TrackError::NonFiniteValue {
-            node: i / columns,
-            column: i % columns,
-            value: values[i],
-        }),
-        Some(i) => Err(TrackError::NonPositiveLogValue {
-            node: i / columns,
-            column: i % columns,
-            value: values[i],
-        }),
+        Some(i) => Err(bad_value(values, i, columns)),
         None => Ok(()),
     }
+}
+
+/// The error for the bad value `values[i]` (node-major, `columns` per node).
+fn bad_value(values: &[f64], i: usize, columns: usize) -> TrackError {
+    let (node, column, value) = (i / columns, i % columns, values[i]);
+    if value.is_finite() {
+        TrackError::NonPositiveLogValue {
+            node,
+            column,
+            value,
+        }
+    } else {
+        TrackError::NonFiniteValue {
+            node,
+            column,
+            value,
+        }
+    }
+}
+
+/// [`gather`] and the checks of [`check_values`] in one pass: `None` if every value is finite
+/// (and positive in the `log` columns), else the lowest caller-order flat index of a bad one
+/// (`out` is then partly written).
+fn gather_checked(
+    order: &[u32],
+    values: &[f64],
+    columns: usize,
+    log: &[bool],
+    out: &mut [f64],
+) -> Option<usize> {
+    let log_columns: Vec<usize> = (0..columns).filter(|&c| log[c]).collect();
+    out.par_chunks_mut(GATHER_CHUNK * columns)
+        .zip(order.par_chunks(GATHER_CHUNK))
+        .filter_map(|(out, order)| {
+            let mut bad: Option<usize> = None;
+            for (row, &k) in out.chunks_exact_mut(columns).zip(order) {
+                let k = k as usize;
+                let src = &values[k * columns..(k + 1) * columns];
+                row.copy_from_slice(src);
+                let mut fine = src.iter().all(|x| x.is_finite());
+                for &c in &log_columns {
+                    fine &= row[c] > 0.0;
+                    row[c] = row[c].ln();
+                }
+                if !fine {
+                    let first = (0..columns)
+                        .find(|&c| !src[c].is_finite() || (log[c] && src[c] <= 0.0))
+                        .expect("a bad value in the row");
+                    let i = k * columns + first;
+                    bad = Some(bad.map_or(i, |b| b.min(i)));
+                }
+            }
+            bad
+        })
+        .min()
 }
 
 /// Copies caller-ordered node-major `values` into storage order, taking `ln` in the `log`

@@ -133,3 +133,41 @@ fn log_columns_need_positive_values_and_existing_indices() {
     );
     assert!(e.to_string().contains("0 ..= 1"), "{e}");
 }
+
+#[test]
+fn a_new_step_reports_the_lowest_bad_value_and_leaves_the_field_unchanged() {
+    // Bad values scattered over nodes whose storage (Z) order differs from the caller's: the
+    // one-pass stage-and-check must name the same value as the separate check.
+    let points = random_points(3000, 12);
+    let geometry = Arc::new(ShepardGeometry::new(points, ShepardParams::default()).unwrap());
+    let good: Vec<f64> = (0..6000).map(|i| 1.0 + (i % 7) as f64).collect();
+    let mut field =
+        ShepardField::with_log_columns(Arc::clone(&geometry), good.clone(), 2, &[1]).unwrap();
+    let before = field.evaluate([0.5, 0.5]).unwrap();
+    for bad in [
+        vec![
+            (2 * 2999 + 1, -1.0),
+            (2 * 1500, f64::NAN),
+            (2 * 1700 + 1, 0.0),
+        ],
+        vec![(2 * 10, f64::INFINITY), (2 * 9 + 1, -3.0)],
+        vec![(1, 0.0)],
+    ] {
+        let mut values = good.clone();
+        for &(i, v) in &bad {
+            values[i] = v;
+        }
+        // By message: a NaN value is not equal to itself.
+        let expected = field.check_values(&values).unwrap_err().to_string();
+        assert_eq!(field.set_values(&values).unwrap_err().to_string(), expected);
+        assert_eq!(field.evaluate([0.5, 0.5]).unwrap(), before, "unchanged");
+    }
+    // A good step then takes effect.
+    let next: Vec<f64> = good.iter().map(|v| 2.0 * v).collect();
+    field.set_values(&next).unwrap();
+    let fresh = ShepardField::with_log_columns(geometry, next, 2, &[1]).unwrap();
+    assert_eq!(
+        field.evaluate([0.5, 0.5]).unwrap(),
+        fresh.evaluate([0.5, 0.5]).unwrap()
+    );
+}
