@@ -2,7 +2,7 @@
 
 use std::sync::Arc;
 
-use super::sample::COLUMNS;
+use super::sample::{COLUMNS, VISCOSITY};
 use super::zoned::{Step, ZonedField};
 use crate::error::TrackError;
 use crate::shepard::ShepardField;
@@ -21,7 +21,8 @@ impl ZonedField {
     ///
     /// [`TrackError::NonFiniteTime`], [`TrackError::NonIncreasingTime`],
     /// [`TrackError::ZoneCount`], [`TrackError::ZoneValues`] (a zone's values have the wrong
-    /// length or are not finite). Every check is made before anything changes: on error the
+    /// length, are not finite, or a viscosity is not positive: it is interpolated in log form,
+    /// [`super::VISCOSITY`]). Every check is made before anything changes: on error the
     /// field is unchanged.
     pub fn push_step<V: AsRef<[f64]>>(
         &mut self,
@@ -56,21 +57,33 @@ impl ZonedField {
                 .zip(values)
                 .enumerate()
                 .map(|(z, (zone, v))| {
-                    ShepardField::new(Arc::clone(zone.geometry()), v.as_ref().to_vec(), COLUMNS)
-                        .map_err(in_zone(z))
+                    ShepardField::with_log_columns(
+                        Arc::clone(zone.geometry()),
+                        v.as_ref().to_vec(),
+                        COLUMNS,
+                        &[VISCOSITY],
+                    )
+                    .map_err(in_zone(z))
                 })
                 .collect::<Result<Vec<_>, _>>()?;
-            self.steps.push(Step { time, fields });
+            let rotations = self.rotations_at(time);
+            self.steps.push(Step {
+                time,
+                fields,
+                rotations,
+            });
             return Ok(());
         }
-        for (z, (field, v)) in self.steps[0].fields.iter().zip(values).enumerate() {
-            field.check_values(v.as_ref()).map_err(in_zone(z))?;
+        // Checked and copied in one pass per zone, made current only once every zone passed.
+        for (z, (field, v)) in self.steps[0].fields.iter_mut().zip(values).enumerate() {
+            field.stage_values(v.as_ref()).map_err(in_zone(z))?;
         }
         let mut oldest = self.steps.remove(0);
-        for (field, v) in oldest.fields.iter_mut().zip(values) {
-            field.overwrite_values(v.as_ref());
+        for field in oldest.fields.iter_mut() {
+            field.commit_staged();
         }
         oldest.time = time;
+        oldest.rotations = self.rotations_at(time);
         self.steps.push(oldest);
         Ok(())
     }
