@@ -140,7 +140,7 @@ pub(super) fn bench(quick: bool) -> Result<Report> {
         note: "7 columns, values and gradients; paper: 2.9 s per step on 8 MPI processes".into(),
     });
     rows.push(tracking_step(quick)?);
-    rows.push(tracking_step_with(quick, true)?);
+    rows.push(steady_tracking_step(quick)?.0);
     Ok(Report {
         stage: "track".into(),
         machine: super::machine(),
@@ -189,14 +189,20 @@ fn synthetic(p: [f64; 2], t: f64) -> [f64; 7] {
 /// Median time of one tracking step (push + advance) of 1900 tracers on the mixer's nodes, the
 /// nodal fits computed on demand as in a run (its first steps pay for the fits of every region
 /// its tracers reach for the first time).
-pub(crate) fn tracking_step(quick: bool) -> Result<Row> {
-    tracking_step_with(quick, false)
+fn tracking_step(quick: bool) -> Result<Row> {
+    Ok(tracking_step_with(quick, false)?.0)
+}
+
+/// The steady tracking step of a long run and its one-off cost: the median wall time of one
+/// step of 1900 tracers with every nodal fit prepared, and the wall time of that preparation.
+pub(crate) fn steady_tracking_step(quick: bool) -> Result<(Row, f64)> {
+    tracking_step_with(quick, true)
 }
 
 /// [`tracking_step`], with every nodal fit computed before the timed steps if `prepared`: the
 /// steady state of a long run, once its tracers have visited the mixer (the fits' one-off cost is
-/// reported in the note).
-fn tracking_step_with(quick: bool, prepared: bool) -> Result<Row> {
+/// reported in the note, and returned beside the row: zero when not `prepared`).
+fn tracking_step_with(quick: bool, prepared: bool) -> Result<(Row, f64)> {
     let resolution = if quick { 1.0 } else { 3.0 };
     let geometry = MixerGeometry {
         resolution,
@@ -267,7 +273,7 @@ fn tracking_step_with(quick: bool, prepared: bool) -> Result<Row> {
     } else {
         "fits on demand".to_string()
     };
-    Ok(Row {
+    let row = Row {
         case: format!("tracking step, mixer res {resolution}"),
         solver: if prepared {
             "push + 1900 Euler, warm".into()
@@ -286,7 +292,8 @@ fn tracking_step_with(quick: bool, prepared: bool) -> Result<Row> {
             1e3 * cpu,
             1e3 * push
         ),
-    })
+    };
+    Ok((row, prepare.0))
 }
 
 /// CPU time of this process (all threads), s, from Linux's per-task schedstat (0 elsewhere): next

@@ -8,9 +8,10 @@
 //!   documented growth is ~1.17, see `docs/flow-performance.md`), extrapolated to the case's
 //!   mesh, times the stored positions, per power-law index, plus a cold first position (3 warm
 //!   ones, measured ratio at 20k cells).
-//! - **track**: one tracking step of the case's tracers is timed on the mixer's nodes at the
-//!   case's resolution (synthetic values), scaled linearly with the number of tracers, times the
-//!   records (periods x revolution / dt).
+//! - **track**: one steady tracking step of the case's tracers (every nodal fit prepared, as a
+//!   long run soon has them) is timed on the mixer's nodes at the case's resolution (synthetic
+//!   values), scaled linearly with the number of tracers, times the records (periods x
+//!   revolution / dt), plus the measured one-off preparation of the fits.
 //! - **dem**: the time per DEM step is measured at N = 12, 24 and 48 on one core and extrapolated
 //!   with the fitted power of N; each run's steps are those to the critical stress the case's
 //!   `[pbe.rates]` law predicts (`sigma = Fr0 (A_H/a^3) (Rg/a)^q`), plus the hold, capped by
@@ -132,7 +133,9 @@ fn track_cost(case: &Case, indices: &[f64]) -> Result<StageCost> {
         Geometry::Mixer(m) => m.resolution,
         _ => anyhow::bail!("--dry-run estimates the mixer geometry only"),
     };
-    let row = bench::track::tracking_step(resolution <= 1.5)?;
+    // A run of thousands of steps soon has every nodal fit its tracers need: the steady step
+    // (fits prepared) plus the one-off preparation of all fits is its cost.
+    let (row, prepare) = bench::track::steady_tracking_step(resolution <= 1.5)?;
     let per_step = row.seconds * case.track.tracers as f64 / 1900.0;
     let revolution = 60.0 / case.flow.mixer.rotor_speed_rpm;
     let dt = if case.track.dt > 0.0 {
@@ -143,14 +146,16 @@ fn track_cost(case: &Case, indices: &[f64]) -> Result<StageCost> {
     let records = (case.track.periods * revolution / dt).round();
     Ok(StageCost {
         stage: "track".into(),
-        tasks: vec![per_step * records; indices.len()],
+        tasks: vec![prepare + per_step * records; indices.len()],
         cores_per_task: 2,
         basis: format!(
-            "{records} records x {} n of {} tracers; measured {:.1} ms per step ({})",
+            "{records} records x {} n of {} tracers; measured {:.1} ms per steady step ({}) \
+             after {:.1} s preparing the nodal fits",
             indices.len(),
             case.track.tracers,
             1e3 * row.seconds,
-            row.case
+            row.case,
+            prepare
         ),
     })
 }

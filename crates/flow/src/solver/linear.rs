@@ -325,6 +325,7 @@ impl DirectSolver {
         self.factor_total_seconds += self.factor_seconds;
         self.numeric_count += 1;
         self.lu = Some((factors, scaling, n));
+        super::vector_state::settle();
         Ok(())
     }
 
@@ -385,6 +386,7 @@ impl DirectSolver {
                 }
             }
         }
+        super::vector_state::settle();
         self.solve_count += 1;
         self.solve_total_seconds += t.elapsed().as_secs_f64();
     }

@@ -24,6 +24,7 @@ pub mod quasi_steady;
 pub mod solution;
 pub mod stokes;
 pub mod transient;
+pub(crate) mod vector_state;
 pub mod window;
 
 pub use assemble::State;

@@ -135,10 +135,12 @@ impl MassProjection {
                 break;
             }
             llt.solve_in_place(MatMut::from_column_major_slice_mut(&mut dp, n, 1));
+            super::vector_state::settle();
             for c in 0..n {
                 x[3 * c + 2] += dp[c];
             }
         }
+        super::vector_state::settle();
         Ok(worst)
     }
 }
