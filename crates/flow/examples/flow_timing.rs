@@ -113,6 +113,17 @@ fn timed<T>(f: impl FnOnce() -> T) -> (T, f64, f64) {
     (out, t.elapsed().as_secs_f64(), cpu_seconds() - c)
 }
 
+/// A checksum of the bits of a state (FNV-1a over every velocity and pressure value), to see
+/// that two builds give bit-identical answers.
+fn state_hash(s: &flow::solver::State) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for v in s.u.iter().flatten().chain(&s.p) {
+        h ^= v.to_bits();
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    h
+}
+
 fn env_count(name: &str, default: usize) -> usize {
     std::env::var(name)
         .ok()
@@ -142,7 +153,7 @@ fn main() {
         rayon::current_num_threads()
     );
     println!("per step: wall s, CPU s, iterations, factorisations, symbolic analyses, solves with the factors | wall s in assembly, symbolic, factorisation, solves");
-    println!("  cells | cold                                                  | warm quasi-steady                                     | transient                                             | load | mean lambda, max stress Pa");
+    println!("  cells | cold                                                  | warm quasi-steady                                     | transient                                             | load | mean lambda, max stress Pa, state checksum");
     let progress: &dyn Progress = if std::env::var_os("VERBOSE").is_some() {
         &Print
     } else {
@@ -209,13 +220,14 @@ fn main() {
             }
         }
         println!(
-            "{cells:7} | {} | {} | {} | {:4.1} | {:.4} {:.4e}",
+            "{cells:7} | {} | {} | {} | {:4.1} | {:.4} {:.4e} {:016x}",
             cold.row(),
             warm.row(),
             tr.row(),
             0.5 * (load_before + load()),
             last.mean_mixing_index(),
-            last.max_stress().0
+            last.max_stress().0,
+            state_hash(&last.state())
         );
     }
 }

@@ -180,10 +180,6 @@ struct LinkTerms {
     a: f64,
     /// Deferred momentum force on the owner (the neighbour gets its negative), N/m.
     e: Point,
-    /// `D_f alpha_f`, m^2 / (Pa s).
-    d_alpha: f64,
-    /// Deferred part of the face flux, m^2/s.
-    x: f64,
 }
 
 /// The assembled system and what is needed to recover the face fluxes after the solve.
@@ -248,9 +244,8 @@ pub fn assemble(
     sys: &mut System,
 ) {
     let n = links.n_cells();
-    sys.values.clear();
+    // Every cell zeroes its own columns and right-hand-side rows in the parallel gather below.
     sys.values.resize(pattern.nnz(), 0.0);
-    sys.rhs.clear();
     sys.rhs.resize(3 * n, 0.0);
     sys.d_alpha.resize(links.links.len(), 0.0);
     sys.explicit_flux.resize(links.links.len(), 0.0);
@@ -274,8 +269,10 @@ pub fn assemble(
     terms.resize(links.links.len(), LinkTerms::default());
     terms
         .par_iter_mut()
+        .zip(sys.d_alpha.par_iter_mut())
+        .zip(sys.explicit_flux.par_iter_mut())
         .zip(links.links.par_iter().zip(lagged.mu_link.par_iter()))
-        .for_each(|(out, (link, &mu))| {
+        .for_each(|(((out, out_d_alpha), out_x), (link, &mu))| {
             let (p, nn) = (link.p, link.n);
             let w = link.w;
             let s = link.s;
@@ -308,17 +305,9 @@ pub fn assemble(
             *out = LinkTerms {
                 a: mu * link.alpha,
                 e,
-                d_alpha,
-                x,
             };
-        });
-    sys.d_alpha
-        .par_iter_mut()
-        .zip(sys.explicit_flux.par_iter_mut())
-        .zip(terms.par_iter())
-        .for_each(|((d, x), t)| {
-            *d = t.d_alpha;
-            *x = t.x;
+            *out_d_alpha = d_alpha;
+            *out_x = x;
         });
     // ... then each cell gathers its own columns and right-hand-side rows, so the cells fill
     // disjoint slices in parallel and every sum runs in a fixed order.
@@ -330,20 +319,25 @@ pub fn assemble(
         columns.push(head);
         rest = tail;
     }
+    let (d_alpha_links, explicit_flux) = (&sys.d_alpha, &sys.explicit_flux);
     let boundary_flux: Vec<(usize, f64, f64)> = columns
         .into_par_iter()
         .zip(sys.rhs.par_chunks_mut(3))
         .enumerate()
         .flat_map_iter(|(c, (col, rhs))| {
-            let base = pattern.col_ptr[3 * c];
+            col.fill(0.0);
+            rhs.fill(0.0);
+            // Cell c's three columns are consecutive and equally long (see `BlockPattern`).
+            let len = col.len() / 3;
             // Adds `v` at (equation i of the k-th block cell of c, unknown j of c).
             let mut put = |k: usize, i: usize, j: usize, v: f64| {
-                col[pattern.at(c, k, i, j) - base] += v * sc[i][j];
+                col[j * len + 3 * k + i] += v * sc[i][j];
             };
             let dc = pattern.diag(c);
             for &l in links.links_of(c) {
                 let link = &links.links[l];
                 let t = &terms[l];
+                let (t_d_alpha, t_x) = (d_alpha_links[l], explicit_flux[l]);
                 let [k_np, k_pn] = pattern.link(l);
                 let s = link.s;
                 // Owner side: column of p, rows of p and n; neighbour side mirrored with the
@@ -364,9 +358,9 @@ pub fn assemble(
                     put(dc, 2, j, sign * w * s[j]);
                     put(k_other, 2, j, -sign * w * s[j]);
                 }
-                put(dc, 2, 2, t.d_alpha);
-                put(k_other, 2, 2, -t.d_alpha);
-                rhs[2] -= sign * t.x * rsc[2];
+                put(dc, 2, 2, t_d_alpha);
+                put(k_other, 2, 2, -t_d_alpha);
+                rhs[2] -= sign * t_x * rsc[2];
             }
             let mut out = Vec::new();
             for &kb in links.boundary_of(c) {

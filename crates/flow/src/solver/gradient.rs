@@ -25,6 +25,21 @@ pub struct LsGradient {
     minv_pressure: Vec<[f64; 4]>,
     weight: Vec<f64>,
     boundary_weight: Vec<f64>,
+    /// The links of every cell in `links.link_ids` order, copied into one compact, sequential
+    /// array (the fused gradient pass reads it instead of the whole `Link`s).
+    stencil: Vec<StencilLink>,
+}
+
+/// What the gradients take from one link, stored once per cell touching it.
+#[derive(Debug, Clone, Copy)]
+struct StencilLink {
+    /// Owner and neighbour cell.
+    p: usize,
+    n: usize,
+    /// Least-squares weight `|s|`, m.
+    w: f64,
+    /// Centroid difference `x_n - x_p`, m.
+    d: Point,
 }
 
 fn invert(m: [f64; 4]) -> [f64; 4] {
@@ -79,11 +94,25 @@ impl LsGradient {
                 target[k] += dd[k];
             }
         }
+        let stencil = links
+            .link_ids
+            .iter()
+            .map(|&l| {
+                let link = &links.links[l];
+                StencilLink {
+                    p: link.p,
+                    n: link.n,
+                    w: weight[l],
+                    d: link.d,
+                }
+            })
+            .collect();
         LsGradient {
             minv_velocity: mv.into_iter().map(invert).collect(),
             minv_pressure: mp.into_iter().map(invert).collect(),
             weight,
             boundary_weight,
+            stencil,
         }
     }
 
@@ -117,6 +146,61 @@ impl LsGradient {
             o[0] = apply(m, acc[0]);
             o[1] = apply(m, acc[1]);
         });
+    }
+
+    /// Velocity and pressure gradients in one pass over the links (the same values, in the same
+    /// summation order, as [`velocity`](Self::velocity) and [`pressure`](Self::pressure)).
+    pub fn velocity_and_pressure(
+        &self,
+        links: &Links,
+        u: &[Point],
+        p: &[f64],
+        out_u: &mut [[[f64; 2]; 2]],
+        out_p: &mut [Point],
+    ) {
+        out_u
+            .par_iter_mut()
+            .zip(out_p.par_iter_mut())
+            .enumerate()
+            .for_each(|(c, (ou, op))| {
+                let mut acc = [[0.0; 2]; 2];
+                let mut acc_p = [0.0; 2];
+                let range = links.link_offsets[c]..links.link_offsets[c + 1];
+                for link in &self.stencil[range] {
+                    let w = link.w;
+                    let (lp, ln) = (link.p, link.n);
+                    for i in 0..2 {
+                        let du = w * (u[ln][i] - u[lp][i]);
+                        acc[i][0] += du * link.d[0];
+                        acc[i][1] += du * link.d[1];
+                    }
+                    let dp = w * (p[ln] - p[lp]);
+                    acc_p[0] += dp * link.d[0];
+                    acc_p[1] += dp * link.d[1];
+                }
+                for &k in links.boundary_of(c) {
+                    let b = &links.boundary[k];
+                    let w = self.boundary_weight[k];
+                    match b.value {
+                        BoundaryValue::Wall { velocity } => {
+                            for i in 0..2 {
+                                let du = w * (velocity[i] - u[c][i]);
+                                acc[i][0] += du * b.d[0];
+                                acc[i][1] += du * b.d[1];
+                            }
+                        }
+                        BoundaryValue::Pressure { pressure } => {
+                            let dp = w * (pressure - p[c]);
+                            acc_p[0] += dp * b.d[0];
+                            acc_p[1] += dp * b.d[1];
+                        }
+                    }
+                }
+                let m = &self.minv_velocity[c];
+                ou[0] = apply(m, acc[0]);
+                ou[1] = apply(m, acc[1]);
+                *op = apply(&self.minv_pressure[c], acc_p);
+            });
     }
 
     /// Pressure gradients, open boundaries at their pressure.

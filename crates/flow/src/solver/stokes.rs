@@ -98,10 +98,13 @@ impl PoseOperators {
         let n = self.links.n_cells();
         lagged.grad_u.resize(n, [[0.0; 2]; 2]);
         lagged.grad_p.resize(n, [0.0; 2]);
-        self.gradient
-            .velocity(&self.links, &state.u, &mut lagged.grad_u);
-        self.gradient
-            .pressure(&self.links, &state.p, &mut lagged.grad_p);
+        self.gradient.velocity_and_pressure(
+            &self.links,
+            &state.u,
+            &state.p,
+            &mut lagged.grad_u,
+            &mut lagged.grad_p,
+        );
         lagged.update_viscosity(&self.links, params, state);
     }
 }
