@@ -118,8 +118,14 @@ fn mul_t(g: &Tensor, x: Point) -> Point {
 
 impl Lagged {
     /// Face viscosities and momentum diagonals from the state and its cell gradients (which the
-    /// caller has filled in `grad_u` and `grad_p`).
-    pub fn update_viscosity(&mut self, links: &Links, params: &FlowParams, state: &State) {
+    /// caller has filled in `grad_u` and `grad_p`); `stencil` is the [`GatherStencil`] of `links`.
+    pub fn update_viscosity(
+        &mut self,
+        links: &Links,
+        stencil: &GatherStencil,
+        params: &FlowParams,
+        state: &State,
+    ) {
         let n = links.n_cells();
         self.mu_link.resize(links.links.len(), 0.0);
         self.mu_boundary.resize(links.boundary.len(), 0.0);
@@ -159,8 +165,8 @@ impl Lagged {
         let (mu_link, mu_boundary) = (&self.mu_link, &self.mu_boundary);
         self.a_diag.par_iter_mut().enumerate().for_each(|(c, a)| {
             let mut sum = 0.0;
-            for &l in links.links_of(c) {
-                sum += mu_link[l] * links.links[l].alpha;
+            for g in &stencil.entries[links.link_offsets[c]..links.link_offsets[c + 1]] {
+                sum += mu_link[g.l] * g.alpha;
             }
             for &k in links.boundary_of(c) {
                 let b = &links.boundary[k];
@@ -180,6 +186,58 @@ struct LinkTerms {
     a: f64,
     /// Deferred momentum force on the owner (the neighbour gets its negative), N/m.
     e: Point,
+    /// `D_f alpha_f`, m^2 / (Pa s).
+    d_alpha: f64,
+    /// Deferred part of the face flux, m^2/s.
+    x: f64,
+}
+
+/// The geometric constants of every cell's links that the assembly gathers, in
+/// `links.link_ids` order and stored sequentially, built once per pose (see [`assemble`]).
+#[derive(Debug, Clone, Default)]
+pub struct GatherStencil {
+    entries: Vec<GatherLink>,
+}
+
+/// One link as seen from one of its cells.
+#[derive(Debug, Clone, Copy)]
+struct GatherLink {
+    /// Link index.
+    l: usize,
+    /// Position of the other cell in this cell's block list.
+    k_other: usize,
+    /// +1 on the owner's side, -1 on the neighbour's.
+    sign: f64,
+    /// `sign w s`, with `w` this side's interpolation weight, m.
+    ws: Point,
+    /// The link's `alpha`.
+    alpha: f64,
+}
+
+impl GatherStencil {
+    /// The stencil of `links` in `pattern`.
+    pub fn new(links: &Links, pattern: &BlockPattern) -> Self {
+        let mut entries = Vec::with_capacity(links.link_ids.len());
+        for c in 0..links.n_cells() {
+            for &l in links.links_of(c) {
+                let link = &links.links[l];
+                let [k_np, k_pn] = pattern.link(l);
+                let (k_other, w, sign) = if link.p == c {
+                    (k_np, link.w, 1.0)
+                } else {
+                    (k_pn, 1.0 - link.w, -1.0)
+                };
+                entries.push(GatherLink {
+                    l,
+                    k_other,
+                    sign,
+                    ws: [sign * w * link.s[0], sign * w * link.s[1]],
+                    alpha: link.alpha,
+                });
+            }
+        }
+        GatherStencil { entries }
+    }
 }
 
 /// The assembled system and what is needed to recover the face fluxes after the solve.
@@ -226,7 +284,8 @@ pub fn natural_scaling(links: &Links, params: &FlowParams, lagged: &Lagged) -> S
 }
 
 /// Assembles the coupled system for `state` (deferred terms from `lagged`, body force `force`
-/// in N/m^3), rows and unknowns scaled by `scaling`. `inertia`, in the transient mode, adds
+/// in N/m^3, `stencil` the [`GatherStencil`] of `links` in `pattern`), rows and unknowns scaled
+/// by `scaling`. `inertia`, in the transient mode, adds
 /// `coefficient V_P u_P` (coefficient in kg/(m^3 s)) to the momentum rows and the per-cell source
 /// (N/m) to their right-hand sides. In a closed domain the continuity row of cell `pin` becomes
 /// `p = 0`.
@@ -235,6 +294,7 @@ pub fn natural_scaling(links: &Links, params: &FlowParams, lagged: &Lagged) -> S
 pub fn assemble(
     links: &Links,
     pattern: &BlockPattern,
+    stencil: &GatherStencil,
     params: &FlowParams,
     lagged: &Lagged,
     force: Point,
@@ -305,6 +365,8 @@ pub fn assemble(
             *out = LinkTerms {
                 a: mu * link.alpha,
                 e,
+                d_alpha,
+                x,
             };
             *out_d_alpha = d_alpha;
             *out_x = x;
@@ -319,7 +381,6 @@ pub fn assemble(
         columns.push(head);
         rest = tail;
     }
-    let (d_alpha_links, explicit_flux) = (&sys.d_alpha, &sys.explicit_flux);
     let boundary_flux: Vec<(usize, f64, f64)> = columns
         .into_par_iter()
         .zip(sys.rhs.par_chunks_mut(3))
@@ -334,33 +395,26 @@ pub fn assemble(
                 col[j * len + 3 * k + i] += v * sc[i][j];
             };
             let dc = pattern.diag(c);
-            for &l in links.links_of(c) {
-                let link = &links.links[l];
-                let t = &terms[l];
-                let (t_d_alpha, t_x) = (d_alpha_links[l], explicit_flux[l]);
-                let [k_np, k_pn] = pattern.link(l);
-                let s = link.s;
-                // Owner side: column of p, rows of p and n; neighbour side mirrored with the
-                // other interpolation weight and the opposite sign.
-                let (k_other, w, sign) = if link.p == c {
-                    (k_np, link.w, 1.0)
-                } else {
-                    (k_pn, 1.0 - link.w, -1.0)
-                };
+            // Owner side: column of p, rows of p and n; neighbour side mirrored with the other
+            // interpolation weight and the opposite sign (both folded into `ws` and `sign`).
+            let range = links.link_offsets[c]..links.link_offsets[c + 1];
+            for g in &stencil.entries[range] {
+                let t = &terms[g.l];
+                let (k_other, sign, ws) = (g.k_other, g.sign, g.ws);
                 for i in 0..2 {
                     put(dc, i, i, t.a);
                     put(k_other, i, i, -t.a);
-                    put(dc, i, 2, sign * w * s[i]);
-                    put(k_other, i, 2, -sign * w * s[i]);
+                    put(dc, i, 2, ws[i]);
+                    put(k_other, i, 2, -ws[i]);
                     rhs[i] += sign * t.e[i] * rsc[i];
                 }
                 for j in 0..2 {
-                    put(dc, 2, j, sign * w * s[j]);
-                    put(k_other, 2, j, -sign * w * s[j]);
+                    put(dc, 2, j, ws[j]);
+                    put(k_other, 2, j, -ws[j]);
                 }
-                put(dc, 2, 2, t_d_alpha);
-                put(k_other, 2, 2, -t_d_alpha);
-                rhs[2] -= sign * t_x * rsc[2];
+                put(dc, 2, 2, t.d_alpha);
+                put(k_other, 2, 2, -t.d_alpha);
+                rhs[2] -= sign * t.x * rsc[2];
             }
             let mut out = Vec::new();
             for &kb in links.boundary_of(c) {

@@ -225,3 +225,83 @@ impl LsGradient {
         });
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{ChannelGeometry, CouetteGeometry};
+
+    /// The fused pass gives the separate passes' gradients bit for bit (on a skewed channel with
+    /// walls and open boundaries, and on a Couette mesh with a sliding interface), and both are
+    /// exact for linear fields.
+    #[test]
+    fn fused_gradients_match_the_separate_passes() {
+        let channel = ChannelGeometry {
+            n_x: 6,
+            n_y: 8,
+            skew: 0.3,
+            ..Default::default()
+        }
+        .mesh()
+        .unwrap();
+        let couette = CouetteGeometry {
+            n_radial_rotor: 3,
+            n_radial_stator: 3,
+            n_theta_rotor: 24,
+            n_theta_stator: 30,
+            ..Default::default()
+        }
+        .mesh()
+        .unwrap();
+        for (mesh, angle) in [(channel, 0.0), (couette, 0.07)] {
+            let pose = mesh.pose(&vec![angle; mesh.zones.len()]);
+            let links = Links::new(&mesh, &pose);
+            let g = LsGradient::new(&links);
+            let n = links.n_cells();
+            // A rough field (linear plus a hash-like wiggle) and an exactly linear one.
+            let rough: Vec<Point> = links
+                .centroid
+                .iter()
+                .enumerate()
+                .map(|(c, x)| {
+                    [
+                        x[0] + ((c * 7919) % 13) as f64,
+                        x[1] - ((c * 104729) % 17) as f64,
+                    ]
+                })
+                .collect();
+            let p_rough: Vec<f64> = (0..n).map(|c| ((c * 31) % 11) as f64 - 3.0).collect();
+            let mut gu = vec![[[0.0; 2]; 2]; n];
+            let mut gp = vec![[0.0; 2]; n];
+            let mut fu = gu.clone();
+            let mut fp = gp.clone();
+            g.velocity(&links, &rough, &mut gu);
+            g.pressure(&links, &p_rough, &mut gp);
+            g.velocity_and_pressure(&links, &rough, &p_rough, &mut fu, &mut fp);
+            assert_eq!(gu, fu);
+            assert_eq!(gp, fp);
+            // p = 2 x - 3 y is linear, but the open boundaries hold p = 0: only cells without an
+            // open boundary face see an exact gradient.
+            let p_lin: Vec<f64> = links
+                .centroid
+                .iter()
+                .map(|x| 2.0 * x[0] - 3.0 * x[1])
+                .collect();
+            g.velocity_and_pressure(&links, &rough, &p_lin, &mut fu, &mut fp);
+            let scale = links.length_scale();
+            let mut checked = 0;
+            for (c, gc) in fp.iter().enumerate() {
+                let open = links
+                    .boundary_of(c)
+                    .iter()
+                    .any(|&k| matches!(links.boundary[k].value, BoundaryValue::Pressure { .. }));
+                if !open {
+                    checked += 1;
+                    let e = (gc[0] - 2.0).abs() + (gc[1] + 3.0).abs();
+                    assert!(e < 1e-9 / scale.min(1.0), "cell {c}: {gc:?}");
+                }
+            }
+            assert!(checked > n / 2);
+        }
+    }
+}

@@ -4,7 +4,7 @@
 use std::time::Instant;
 
 use super::anderson::Anderson;
-use super::assemble::{assemble, fluxes, natural_scaling, Lagged, State, System};
+use super::assemble::{assemble, fluxes, natural_scaling, GatherStencil, Lagged, State, System};
 use super::gradient::LsGradient;
 use super::linear::{residual, DirectSolver, Scaling};
 use super::links::{BoundaryValue, Links};
@@ -57,6 +57,8 @@ pub struct PoseOperators {
     pub gradient: LsGradient,
     /// Matrix pattern.
     pub pattern: BlockPattern,
+    /// The links' constants in the pattern, for the assembly.
+    pub stencil: GatherStencil,
 }
 
 impl PoseOperators {
@@ -70,10 +72,12 @@ impl PoseOperators {
     /// of `links` (it may hold more, e.g. [`BlockPattern::with_extra_blocks`]).
     pub fn with_pattern(links: Links, pattern: BlockPattern) -> Self {
         let gradient = LsGradient::new(&links);
+        let stencil = GatherStencil::new(&links, &pattern);
         Self {
             links,
             gradient,
             pattern,
+            stencil,
         }
     }
 
@@ -105,7 +109,7 @@ impl PoseOperators {
             &mut lagged.grad_u,
             &mut lagged.grad_p,
         );
-        lagged.update_viscosity(&self.links, params, state);
+        lagged.update_viscosity(&self.links, &self.stencil, params, state);
     }
 }
 
@@ -261,6 +265,7 @@ pub fn solve_pose(
         assemble(
             links,
             &ops.pattern,
+            &ops.stencil,
             params,
             &lagged,
             force,
