@@ -9,7 +9,9 @@
 //!
 //! The machine may be shared: besides wall-clock seconds the table gives the process CPU
 //! seconds per step (all threads) and the load average, and the per-phase wall-clock split
-//! (assembly and gradients, symbolic analysis, numeric factorisation, triangular solves).
+//! (assembly and gradients, symbolic analysis, numeric factorisation, triangular solves). The
+//! last columns are the mean mixing index, the maximum stress and a checksum of the bits of the
+//! last warm state: equal checksums mean two builds gave bit-identical answers.
 //!
 //! Environment: `VERBOSE=1` prints every iteration's relative change; `ANDERSON`, `RR` and
 //! `FACTOR_COST` override `anderson_depth`, `refactor_ratio` and `factor_cost`; `LU=1` factorises with the exact LU instead
