@@ -118,8 +118,14 @@ fn mul_t(g: &Tensor, x: Point) -> Point {
 
 impl Lagged {
     /// Face viscosities and momentum diagonals from the state and its cell gradients (which the
-    /// caller has filled in `grad_u` and `grad_p`).
-    pub fn update_viscosity(&mut self, links: &Links, params: &FlowParams, state: &State) {
+    /// caller has filled in `grad_u` and `grad_p`); `stencil` is the [`GatherStencil`] of `links`.
+    pub fn update_viscosity(
+        &mut self,
+        links: &Links,
+        stencil: &GatherStencil,
+        params: &FlowParams,
+        state: &State,
+    ) {
         let n = links.n_cells();
         self.mu_link.resize(links.links.len(), 0.0);
         self.mu_boundary.resize(links.boundary.len(), 0.0);
@@ -159,8 +165,8 @@ impl Lagged {
         let (mu_link, mu_boundary) = (&self.mu_link, &self.mu_boundary);
         self.a_diag.par_iter_mut().enumerate().for_each(|(c, a)| {
             let mut sum = 0.0;
-            for &l in links.links_of(c) {
-                sum += mu_link[l] * links.links[l].alpha;
+            for g in &stencil.entries[links.link_offsets[c]..links.link_offsets[c + 1]] {
+                sum += mu_link[g.l] * g.alpha;
             }
             for &k in links.boundary_of(c) {
                 let b = &links.boundary[k];
@@ -184,6 +190,54 @@ struct LinkTerms {
     d_alpha: f64,
     /// Deferred part of the face flux, m^2/s.
     x: f64,
+}
+
+/// The geometric constants of every cell's links that the assembly gathers, in
+/// `links.link_ids` order and stored sequentially, built once per pose (see [`assemble`]).
+#[derive(Debug, Clone, Default)]
+pub struct GatherStencil {
+    entries: Vec<GatherLink>,
+}
+
+/// One link as seen from one of its cells.
+#[derive(Debug, Clone, Copy)]
+struct GatherLink {
+    /// Link index.
+    l: usize,
+    /// Position of the other cell in this cell's block list.
+    k_other: usize,
+    /// +1 on the owner's side, -1 on the neighbour's.
+    sign: f64,
+    /// `sign w s`, with `w` this side's interpolation weight, m.
+    ws: Point,
+    /// The link's `alpha`.
+    alpha: f64,
+}
+
+impl GatherStencil {
+    /// The stencil of `links` in `pattern`.
+    pub fn new(links: &Links, pattern: &BlockPattern) -> Self {
+        let mut entries = Vec::with_capacity(links.link_ids.len());
+        for c in 0..links.n_cells() {
+            for &l in links.links_of(c) {
+                let link = &links.links[l];
+                let [k_np, k_pn] = pattern.link(l);
+                let (k_other, w, sign) = if link.p == c {
+                    (k_np, link.w, 1.0)
+                } else {
+                    (k_pn, 1.0 - link.w, -1.0)
+                };
+                entries.push(GatherLink {
+                    l,
+                    k_other,
+                    sign,
+                    ws: [sign * w * link.s[0], sign * w * link.s[1]],
+                    alpha: link.alpha,
+                });
+            }
+        }
+        GatherStencil { entries }
+    }
 }
 
 /// The assembled system and what is needed to recover the face fluxes after the solve.
@@ -230,7 +284,8 @@ pub fn natural_scaling(links: &Links, params: &FlowParams, lagged: &Lagged) -> S
 }
 
 /// Assembles the coupled system for `state` (deferred terms from `lagged`, body force `force`
-/// in N/m^3), rows and unknowns scaled by `scaling`. `inertia`, in the transient mode, adds
+/// in N/m^3, `stencil` the [`GatherStencil`] of `links` in `pattern`), rows and unknowns scaled
+/// by `scaling`. `inertia`, in the transient mode, adds
 /// `coefficient V_P u_P` (coefficient in kg/(m^3 s)) to the momentum rows and the per-cell source
 /// (N/m) to their right-hand sides. In a closed domain the continuity row of cell `pin` becomes
 /// `p = 0`.
@@ -239,6 +294,7 @@ pub fn natural_scaling(links: &Links, params: &FlowParams, lagged: &Lagged) -> S
 pub fn assemble(
     links: &Links,
     pattern: &BlockPattern,
+    stencil: &GatherStencil,
     params: &FlowParams,
     lagged: &Lagged,
     force: Point,
@@ -248,9 +304,8 @@ pub fn assemble(
     sys: &mut System,
 ) {
     let n = links.n_cells();
-    sys.values.clear();
+    // Every cell zeroes its own columns and right-hand-side rows in the parallel gather below.
     sys.values.resize(pattern.nnz(), 0.0);
-    sys.rhs.clear();
     sys.rhs.resize(3 * n, 0.0);
     sys.d_alpha.resize(links.links.len(), 0.0);
     sys.explicit_flux.resize(links.links.len(), 0.0);
@@ -274,8 +329,10 @@ pub fn assemble(
     terms.resize(links.links.len(), LinkTerms::default());
     terms
         .par_iter_mut()
+        .zip(sys.d_alpha.par_iter_mut())
+        .zip(sys.explicit_flux.par_iter_mut())
         .zip(links.links.par_iter().zip(lagged.mu_link.par_iter()))
-        .for_each(|(out, (link, &mu))| {
+        .for_each(|(((out, out_d_alpha), out_x), (link, &mu))| {
             let (p, nn) = (link.p, link.n);
             let w = link.w;
             let s = link.s;
@@ -311,14 +368,8 @@ pub fn assemble(
                 d_alpha,
                 x,
             };
-        });
-    sys.d_alpha
-        .par_iter_mut()
-        .zip(sys.explicit_flux.par_iter_mut())
-        .zip(terms.par_iter())
-        .for_each(|((d, x), t)| {
-            *d = t.d_alpha;
-            *x = t.x;
+            *out_d_alpha = d_alpha;
+            *out_x = x;
         });
     // ... then each cell gathers its own columns and right-hand-side rows, so the cells fill
     // disjoint slices in parallel and every sum runs in a fixed order.
@@ -335,34 +386,31 @@ pub fn assemble(
         .zip(sys.rhs.par_chunks_mut(3))
         .enumerate()
         .flat_map_iter(|(c, (col, rhs))| {
-            let base = pattern.col_ptr[3 * c];
+            col.fill(0.0);
+            rhs.fill(0.0);
+            // Cell c's three columns are consecutive and equally long (see `BlockPattern`).
+            let len = col.len() / 3;
             // Adds `v` at (equation i of the k-th block cell of c, unknown j of c).
             let mut put = |k: usize, i: usize, j: usize, v: f64| {
-                col[pattern.at(c, k, i, j) - base] += v * sc[i][j];
+                col[j * len + 3 * k + i] += v * sc[i][j];
             };
             let dc = pattern.diag(c);
-            for &l in links.links_of(c) {
-                let link = &links.links[l];
-                let t = &terms[l];
-                let [k_np, k_pn] = pattern.link(l);
-                let s = link.s;
-                // Owner side: column of p, rows of p and n; neighbour side mirrored with the
-                // other interpolation weight and the opposite sign.
-                let (k_other, w, sign) = if link.p == c {
-                    (k_np, link.w, 1.0)
-                } else {
-                    (k_pn, 1.0 - link.w, -1.0)
-                };
+            // Owner side: column of p, rows of p and n; neighbour side mirrored with the other
+            // interpolation weight and the opposite sign (both folded into `ws` and `sign`).
+            let range = links.link_offsets[c]..links.link_offsets[c + 1];
+            for g in &stencil.entries[range] {
+                let t = &terms[g.l];
+                let (k_other, sign, ws) = (g.k_other, g.sign, g.ws);
                 for i in 0..2 {
                     put(dc, i, i, t.a);
                     put(k_other, i, i, -t.a);
-                    put(dc, i, 2, sign * w * s[i]);
-                    put(k_other, i, 2, -sign * w * s[i]);
+                    put(dc, i, 2, ws[i]);
+                    put(k_other, i, 2, -ws[i]);
                     rhs[i] += sign * t.e[i] * rsc[i];
                 }
                 for j in 0..2 {
-                    put(dc, 2, j, sign * w * s[j]);
-                    put(k_other, 2, j, -sign * w * s[j]);
+                    put(dc, 2, j, ws[j]);
+                    put(k_other, 2, j, -ws[j]);
                 }
                 put(dc, 2, 2, t.d_alpha);
                 put(k_other, 2, 2, -t.d_alpha);

@@ -25,6 +25,21 @@ pub struct LsGradient {
     minv_pressure: Vec<[f64; 4]>,
     weight: Vec<f64>,
     boundary_weight: Vec<f64>,
+    /// The links of every cell in `links.link_ids` order, copied into one compact, sequential
+    /// array (the fused gradient pass reads it instead of the whole `Link`s).
+    stencil: Vec<StencilLink>,
+}
+
+/// What the gradients take from one link, stored once per cell touching it.
+#[derive(Debug, Clone, Copy)]
+struct StencilLink {
+    /// Owner and neighbour cell.
+    p: usize,
+    n: usize,
+    /// Least-squares weight `|s|`, m.
+    w: f64,
+    /// Centroid difference `x_n - x_p`, m.
+    d: Point,
 }
 
 fn invert(m: [f64; 4]) -> [f64; 4] {
@@ -79,11 +94,25 @@ impl LsGradient {
                 target[k] += dd[k];
             }
         }
+        let stencil = links
+            .link_ids
+            .iter()
+            .map(|&l| {
+                let link = &links.links[l];
+                StencilLink {
+                    p: link.p,
+                    n: link.n,
+                    w: weight[l],
+                    d: link.d,
+                }
+            })
+            .collect();
         LsGradient {
             minv_velocity: mv.into_iter().map(invert).collect(),
             minv_pressure: mp.into_iter().map(invert).collect(),
             weight,
             boundary_weight,
+            stencil,
         }
     }
 
@@ -119,6 +148,61 @@ impl LsGradient {
         });
     }
 
+    /// Velocity and pressure gradients in one pass over the links (the same values, in the same
+    /// summation order, as [`velocity`](Self::velocity) and [`pressure`](Self::pressure)).
+    pub fn velocity_and_pressure(
+        &self,
+        links: &Links,
+        u: &[Point],
+        p: &[f64],
+        out_u: &mut [[[f64; 2]; 2]],
+        out_p: &mut [Point],
+    ) {
+        out_u
+            .par_iter_mut()
+            .zip(out_p.par_iter_mut())
+            .enumerate()
+            .for_each(|(c, (ou, op))| {
+                let mut acc = [[0.0; 2]; 2];
+                let mut acc_p = [0.0; 2];
+                let range = links.link_offsets[c]..links.link_offsets[c + 1];
+                for link in &self.stencil[range] {
+                    let w = link.w;
+                    let (lp, ln) = (link.p, link.n);
+                    for i in 0..2 {
+                        let du = w * (u[ln][i] - u[lp][i]);
+                        acc[i][0] += du * link.d[0];
+                        acc[i][1] += du * link.d[1];
+                    }
+                    let dp = w * (p[ln] - p[lp]);
+                    acc_p[0] += dp * link.d[0];
+                    acc_p[1] += dp * link.d[1];
+                }
+                for &k in links.boundary_of(c) {
+                    let b = &links.boundary[k];
+                    let w = self.boundary_weight[k];
+                    match b.value {
+                        BoundaryValue::Wall { velocity } => {
+                            for i in 0..2 {
+                                let du = w * (velocity[i] - u[c][i]);
+                                acc[i][0] += du * b.d[0];
+                                acc[i][1] += du * b.d[1];
+                            }
+                        }
+                        BoundaryValue::Pressure { pressure } => {
+                            let dp = w * (pressure - p[c]);
+                            acc_p[0] += dp * b.d[0];
+                            acc_p[1] += dp * b.d[1];
+                        }
+                    }
+                }
+                let m = &self.minv_velocity[c];
+                ou[0] = apply(m, acc[0]);
+                ou[1] = apply(m, acc[1]);
+                *op = apply(&self.minv_pressure[c], acc_p);
+            });
+    }
+
     /// Pressure gradients, open boundaries at their pressure.
     pub fn pressure(&self, links: &Links, p: &[f64], out: &mut [Point]) {
         out.par_iter_mut().enumerate().for_each(|(c, o)| {
@@ -139,5 +223,85 @@ impl LsGradient {
             }
             *o = apply(&self.minv_pressure[c], acc);
         });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{ChannelGeometry, CouetteGeometry};
+
+    /// The fused pass gives the separate passes' gradients bit for bit (on a skewed channel with
+    /// walls and open boundaries, and on a Couette mesh with a sliding interface), and both are
+    /// exact for linear fields.
+    #[test]
+    fn fused_gradients_match_the_separate_passes() {
+        let channel = ChannelGeometry {
+            n_x: 6,
+            n_y: 8,
+            skew: 0.3,
+            ..Default::default()
+        }
+        .mesh()
+        .unwrap();
+        let couette = CouetteGeometry {
+            n_radial_rotor: 3,
+            n_radial_stator: 3,
+            n_theta_rotor: 24,
+            n_theta_stator: 30,
+            ..Default::default()
+        }
+        .mesh()
+        .unwrap();
+        for (mesh, angle) in [(channel, 0.0), (couette, 0.07)] {
+            let pose = mesh.pose(&vec![angle; mesh.zones.len()]);
+            let links = Links::new(&mesh, &pose);
+            let g = LsGradient::new(&links);
+            let n = links.n_cells();
+            // A rough field (linear plus a hash-like wiggle) and an exactly linear one.
+            let rough: Vec<Point> = links
+                .centroid
+                .iter()
+                .enumerate()
+                .map(|(c, x)| {
+                    [
+                        x[0] + ((c * 7919) % 13) as f64,
+                        x[1] - ((c * 104729) % 17) as f64,
+                    ]
+                })
+                .collect();
+            let p_rough: Vec<f64> = (0..n).map(|c| ((c * 31) % 11) as f64 - 3.0).collect();
+            let mut gu = vec![[[0.0; 2]; 2]; n];
+            let mut gp = vec![[0.0; 2]; n];
+            let mut fu = gu.clone();
+            let mut fp = gp.clone();
+            g.velocity(&links, &rough, &mut gu);
+            g.pressure(&links, &p_rough, &mut gp);
+            g.velocity_and_pressure(&links, &rough, &p_rough, &mut fu, &mut fp);
+            assert_eq!(gu, fu);
+            assert_eq!(gp, fp);
+            // p = 2 x - 3 y is linear, but the open boundaries hold p = 0: only cells without an
+            // open boundary face see an exact gradient.
+            let p_lin: Vec<f64> = links
+                .centroid
+                .iter()
+                .map(|x| 2.0 * x[0] - 3.0 * x[1])
+                .collect();
+            g.velocity_and_pressure(&links, &rough, &p_lin, &mut fu, &mut fp);
+            let scale = links.length_scale();
+            let mut checked = 0;
+            for (c, gc) in fp.iter().enumerate() {
+                let open = links
+                    .boundary_of(c)
+                    .iter()
+                    .any(|&k| matches!(links.boundary[k].value, BoundaryValue::Pressure { .. }));
+                if !open {
+                    checked += 1;
+                    let e = (gc[0] - 2.0).abs() + (gc[1] + 3.0).abs();
+                    assert!(e < 1e-9 / scale.min(1.0), "cell {c}: {gc:?}");
+                }
+            }
+            assert!(checked > n / 2);
+        }
     }
 }
