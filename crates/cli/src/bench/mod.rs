@@ -100,6 +100,14 @@ pub(crate) fn machine() -> String {
     )
 }
 
+/// The 1-, 5- and 15-minute load averages (Linux's `/proc/loadavg`; "unknown" elsewhere): a
+/// shared machine inflates every wall time, so benches say how loaded it was.
+pub(crate) fn load_average() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .map(|l| l.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+        .unwrap_or_else(|_| "unknown".into())
+}
+
 /// CPU time of the whole process (every thread, user + system) so far, s.
 pub(crate) fn process_cpu_seconds() -> f64 {
     // SAFETY: getrusage only writes the struct it is given.

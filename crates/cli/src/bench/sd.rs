@@ -20,7 +20,7 @@ use sd::aggregate::{generate, AggregateParams};
 use sd::dem::{simulate_breakup, DemParams, ShearRamp};
 use sd::hydro::{GrandResistance, HydroParams, Parallelism};
 
-use super::{median_seconds, Report, Row};
+use super::{median_seconds, process_cpu_seconds, Report, Row};
 
 const SCIPY_SCRIPT: &str = include_str!("scipy_sd.py");
 const SIZES: [usize; 6] = [12, 24, 48, 96, 192, 384];
@@ -63,21 +63,6 @@ fn refresh_interval() -> Result<usize> {
             format!("DISPMIX_BENCH_SD_REFRESH must be an integer >= 1, got {v:?}")
         }),
         Err(_) => Ok(DemParams::default().far_field_refresh),
-    }
-}
-
-/// CPU time of this process (all threads, user and system), s.
-fn process_cpu_seconds() -> f64 {
-    let mut ts = libc::timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: clock_gettime writes one timespec through a valid pointer.
-    let rc = unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut ts) };
-    if rc == 0 {
-        ts.tv_sec as f64 + 1e-9 * ts.tv_nsec as f64
-    } else {
-        f64::NAN
     }
 }
 
@@ -287,9 +272,7 @@ pub(super) fn bench(quick: bool) -> Result<Report> {
         machine: format!(
             "{}, load average {}; DEM: full refresh every {} steps",
             super::machine(),
-            std::fs::read_to_string("/proc/loadavg")
-                .map(|l| l.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
-                .unwrap_or_else(|_| "unknown".into()),
+            super::load_average(),
             refresh_interval()?
         ),
         rows,

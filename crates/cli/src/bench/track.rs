@@ -19,7 +19,7 @@ use track::tracer::{TracerParams, Tracers};
 use crate::stages::track::{mesh_interfaces, zoned_field, MixerDomain, TrackDomain};
 use crate::store::flow::TrackingZone;
 
-use super::{median_seconds, Report, Row};
+use super::{median_seconds, process_cpu_seconds, Report, Row};
 
 /// SplitMix64: a small, seeded generator for benchmark data.
 struct SplitMix(u64);
@@ -212,11 +212,14 @@ fn tracking_step_with(quick: bool, prepared: bool) -> Result<(Row, f64)> {
     let zones = mesh_zones(&mesh);
     let nodes: usize = zones.iter().map(|z| z.nodes.len()).sum();
     let mut field = zoned_field(&zones, &mesh_interfaces(&mesh))?;
-    let (started, cpu0) = (std::time::Instant::now(), cpu_seconds());
+    let (started, cpu0) = (std::time::Instant::now(), process_cpu_seconds());
     if prepared {
         field.prepare_fits()?;
     }
-    let prepare = (started.elapsed().as_secs_f64(), cpu_seconds() - cpu0);
+    let prepare = (
+        started.elapsed().as_secs_f64(),
+        process_cpu_seconds() - cpu0,
+    );
     let domain = TrackDomain::Mixer(MixerDomain::new(&geometry)?);
     let mut tracers = Tracers::seed(&domain, 1900, 0.0, 2022)?;
     let params = TracerParams::default();
@@ -242,12 +245,12 @@ fn tracking_step_with(quick: bool, prepared: bool) -> Result<(Row, f64)> {
     let mut put_backs = 0;
     for k in 1..=steps {
         let (t0, t1) = ((k - 1) as f64 * dt, k as f64 * dt);
-        let (started, cpu0) = (std::time::Instant::now(), cpu_seconds());
+        let (started, cpu0) = (std::time::Instant::now(), process_cpu_seconds());
         field.push_step(t1, &next)?;
         pushes.push(started.elapsed().as_secs_f64());
         let (_, info) = tracers.advance(&field, &domain, t0, t1, &params)?;
         times.push(started.elapsed().as_secs_f64());
-        cpu.push(cpu_seconds() - cpu0);
+        cpu.push(process_cpu_seconds() - cpu0);
         put_backs += info.projected;
         // The next step's values, outside the timing (the flow solver's part).
         next = values_at((k + 1) as f64 * dt);
@@ -259,12 +262,7 @@ fn tracking_step_with(quick: bool, prepared: bool) -> Result<(Row, f64)> {
         v[v.len() / 2]
     };
     let (wall, push, cpu) = (median(&mut times), median(&mut pushes), median(&mut cpu));
-    let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
-    let load = load
-        .split_whitespace()
-        .take(3)
-        .collect::<Vec<_>>()
-        .join(" ");
+    let load = super::load_average();
     let fits = if prepared {
         format!(
             "all fits prepared first ({:.2} s, CPU {:.2} s)",
@@ -294,17 +292,4 @@ fn tracking_step_with(quick: bool, prepared: bool) -> Result<(Row, f64)> {
         ),
     };
     Ok((row, prepare.0))
-}
-
-/// CPU time of this process (all threads), s, from Linux's per-task schedstat (0 elsewhere): next
-/// to the wall time it shows how much a shared machine slowed a run.
-fn cpu_seconds() -> f64 {
-    let Ok(tasks) = std::fs::read_dir("/proc/self/task") else {
-        return 0.0;
-    };
-    tasks
-        .filter_map(|t| std::fs::read_to_string(t.ok()?.path().join("schedstat")).ok())
-        .filter_map(|s| s.split_whitespace().next()?.parse::<u64>().ok())
-        .sum::<u64>() as f64
-        * 1e-9
 }
