@@ -32,6 +32,7 @@
 //! factorisation. The solution is turned back, `X = Q~ X'` (stresslets `S = Q S' Q^T`).
 
 use super::{GrandResistance, LubricatedPair, UpdateInfo};
+use crate::aggregate::centre_of_mass;
 use crate::error::SdError;
 use crate::hydro::strain_basis::{from_components, to_components};
 use faer::linalg::matmul::triangular::BlockStructure;
@@ -115,7 +116,7 @@ impl Follow {
 
     /// The far field was just computed at `x`: it defines the reference frame.
     pub fn set_reference(&mut self, x: &[[f64; 3]]) {
-        let c = centroid(x);
+        let c = centre_of_mass(x);
         for (r, p) in self.x_ref.iter_mut().zip(x) {
             *r = [p[0] - c[0], p[1] - c[1], p[2] - c[2]];
         }
@@ -145,16 +146,6 @@ impl Follow {
 }
 
 const IDENTITY: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
-
-fn centroid(x: &[[f64; 3]]) -> [f64; 3] {
-    let mut c = [0.0; 3];
-    for p in x {
-        for k in 0..3 {
-            c[k] += p[k];
-        }
-    }
-    c.map(|v| v / x.len() as f64)
-}
 
 /// The rotation `Q` minimising `sum |Q p_i - q_i|^2` over the centred reference `p` and the
 /// present positions `x` about their centroid `c` (Kabsch: `H = sum q_i p_i^T = U S V^T`,
@@ -306,7 +297,7 @@ impl GrandResistance {
             ));
         }
         let (min_gap, closest) = self.check_positions(x)?;
-        let c = centroid(x);
+        let c = centre_of_mass(x);
         let q = best_rotation(&self.follow.x_ref, x, c);
         let mut frame = std::mem::take(&mut self.follow.x_frame);
         for (f, p) in frame.iter_mut().zip(x) {
@@ -527,7 +518,7 @@ mod tests {
     #[test]
     fn best_rotation_recovers_a_rigid_turn() {
         let x = cluster();
-        let c = centroid(&x);
+        let c = centre_of_mass(&x);
         let p: Vec<[f64; 3]> = x.iter().map(|v| [0, 1, 2].map(|k| v[k] - c[k])).collect();
         let q = rotation([0.3, -1.0, 0.5], 0.7);
         let moved: Vec<[f64; 3]> = p
@@ -537,7 +528,7 @@ mod tests {
                 [w[0] + 3.0, w[1] - 1.0, w[2] + 0.5]
             })
             .collect();
-        let found = best_rotation(&p, &moved, centroid(&moved));
+        let found = best_rotation(&p, &moved, centre_of_mass(&moved));
         for i in 0..3 {
             for j in 0..3 {
                 assert!((found[i][j] - q[i][j]).abs() < 1e-12, "{found:?} vs {q:?}");
