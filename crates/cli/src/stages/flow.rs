@@ -692,17 +692,7 @@ pub fn run(
             }
         }
     }
-    let keep = (options.resume || options.shard.is_some())
-        && std::fs::read_to_string(&fp_file).ok().as_deref() == Some(&fp);
-    if !keep {
-        if parts.exists() {
-            std::fs::remove_dir_all(&parts)
-                .with_context(|| format!("cannot clear {}", parts.display()))?;
-        }
-        std::fs::create_dir_all(&parts)
-            .with_context(|| format!("cannot create {}", parts.display()))?;
-        store::write_text_atomically(&fp_file, &fp)?;
-    }
+    store::open_parts_dir(&parts, &fp, options.resume || options.shard.is_some())?;
     let layout_path = parts.join("layout.h5");
     let stored_total = settings.stored_steps().len();
     let (block_start, block_end) = match options.shard {

@@ -122,6 +122,24 @@ pub fn write_text_atomically(target: &Path, text: &str) -> Result<()> {
         .with_context(|| format!("cannot move {} to {}", tmp.display(), target.display()))
 }
 
+/// Keeps the parts folder `dir` of an interrupted run when `keep_matching` and its `fingerprint`
+/// file holds `fingerprint`; otherwise clears it and starts it anew with that fingerprint.
+/// Returns whether the folder was kept.
+pub fn open_parts_dir(dir: &Path, fingerprint: &str, keep_matching: bool) -> Result<bool> {
+    let fp_file = dir.join("fingerprint");
+    let keep =
+        keep_matching && std::fs::read_to_string(&fp_file).ok().as_deref() == Some(fingerprint);
+    if !keep {
+        if dir.exists() {
+            std::fs::remove_dir_all(dir)
+                .with_context(|| format!("cannot clear {}", dir.display()))?;
+        }
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        write_text_atomically(&fp_file, fingerprint)?;
+    }
+    Ok(keep)
+}
+
 fn temporary_path(target: &Path) -> PathBuf {
     let mut name = target.file_name().unwrap_or_default().to_os_string();
     name.push(".tmp");

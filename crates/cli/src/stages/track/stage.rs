@@ -279,17 +279,7 @@ impl Checkpoints {
     /// the contiguous run of parts from record 0.
     fn open(out: &Path, fingerprint: &str, case_toml: &str) -> Result<Self> {
         let dir = checkpoint_dir(out);
-        let fp_file = dir.join("fingerprint");
-        let keep = std::fs::read_to_string(&fp_file).ok().as_deref() == Some(fingerprint);
-        if !keep {
-            if dir.exists() {
-                std::fs::remove_dir_all(&dir)
-                    .with_context(|| format!("cannot clear {}", dir.display()))?;
-            }
-            std::fs::create_dir_all(&dir)
-                .with_context(|| format!("cannot create {}", dir.display()))?;
-            store::write_text_atomically(&fp_file, fingerprint)?;
-        }
+        store::open_parts_dir(&dir, fingerprint, true)?;
         let mut parts = Vec::new();
         let mut from = 0;
         while let Some(part) = store::read_track_part(&dir, from)? {
