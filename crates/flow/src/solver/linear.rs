@@ -45,6 +45,7 @@ use rayon::prelude::*;
 use super::params::Factorisation;
 use super::pattern::BlockPattern;
 use super::projection::MassProjection;
+use super::supernodal::{SolveScratch, SupernodalSolve};
 use crate::error::FlowError;
 
 /// Row and unknown scaling of an assembled system: viscosity and length scales, Pa s and m.
@@ -150,6 +151,11 @@ pub struct DirectSolver {
     scratch: Option<MemBuffer>,
     /// Single-precision right-hand side of the solves with single-precision factors.
     single: Option<Vec<f32>>,
+    /// Our own two-thread solve with the single-precision supernodal factors.
+    supernodal: Option<SupernodalSolve>,
+    supernodal_scratch: SolveScratch,
+    /// faer's workspace of the numeric `LDL^T` factorisation.
+    factor_scratch: Option<MemBuffer>,
     /// The pressure projection that makes converged iterates conserve mass exactly.
     pub projection: MassProjection,
     /// Symbolic analyses done so far.
@@ -222,10 +228,17 @@ impl DirectSolver {
             && matches!((sym, self.kind), (Symbolic::Lu(_), Factorisation::Lu)
                 | (Symbolic::Ldlt(..), Factorisation::SymmetricLdlt
                     | Factorisation::SymmetricLdltSingle)));
-        // Free the old factors first: at paper resolution they take gigabytes.
-        self.lu = None;
+        // Free the old factors first: at paper resolution they take gigabytes. With the same
+        // symbolic analysis, the symmetric factors' storage is refilled instead (faer zeroes
+        // it), which spares the page faults of a fresh quarter-gigabyte allocation.
+        let mut storage = match self.lu.take() {
+            Some((Factors::Ldlt(f), ..)) if reuse => Some(f),
+            _ => None,
+        };
         if !reuse {
             self.symbolic = None;
+            self.supernodal = None;
+            self.factor_scratch = None;
             let t = std::time::Instant::now();
             let sym = match self.kind {
                 Factorisation::Lu => {
@@ -257,6 +270,7 @@ impl DirectSolver {
                         Default::default(),
                     )
                     .map_err(|e| err(format!("symbolic analysis: {e:?}")))?;
+                    self.supernodal = SupernodalSolve::new(&chol);
                     Symbolic::Ldlt(Box::new((lower, chol)))
                 }
             };
@@ -306,17 +320,42 @@ impl DirectSolver {
                 let signs: Vec<i8> = (0..n)
                     .map(|i| if row_sign(i) > 0.0 { 1 } else { -1 })
                     .collect();
+                let mem = &mut self.factor_scratch;
                 let factors = if self.kind == Factorisation::SymmetricLdltSingle {
                     let single: Vec<f32> = sym_values.par_iter().map(|&v| v as f32).collect();
-                    SymmetricFactors::Single(
-                        ldlt_numeric(chol, lower, &single, &signs, diag_max as f32, par)
-                            .map_err(err)?,
+                    let mut out = match storage.take() {
+                        Some(SymmetricFactors::Single(v)) => v,
+                        _ => Vec::new(),
+                    };
+                    ldlt_numeric(
+                        chol,
+                        lower,
+                        &single,
+                        &signs,
+                        diag_max as f32,
+                        par,
+                        &mut out,
+                        mem,
                     )
+                    .map_err(err)?;
+                    SymmetricFactors::Single(out)
                 } else {
-                    SymmetricFactors::Double(
-                        ldlt_numeric(chol, lower, &sym_values, &signs, diag_max, par)
-                            .map_err(err)?,
+                    let mut out = match storage.take() {
+                        Some(SymmetricFactors::Double(v)) => v,
+                        _ => Vec::new(),
+                    };
+                    ldlt_numeric(
+                        chol,
+                        lower,
+                        &sym_values,
+                        &signs,
+                        diag_max,
+                        par,
+                        &mut out,
+                        mem,
                     )
+                    .map_err(err)?;
+                    SymmetricFactors::Double(out)
                 };
                 Factors::Ldlt(factors)
             }
@@ -356,6 +395,13 @@ impl DirectSolver {
                             .or(chol.solve_in_place_scratch::<f32>(1, par)),
                     )
                 });
+                if let (SymmetricFactors::Single(values), Some(sn)) = (f, &self.supernodal) {
+                    let flip = |i: usize| row_sign(i) as f32;
+                    sn.solve_in_place(values, rhs, flip, &mut self.supernodal_scratch);
+                    self.solve_count += 1;
+                    self.solve_total_seconds += t.elapsed().as_secs_f64();
+                    return;
+                }
                 rhs.par_iter_mut().skip(2).step_by(3).for_each(|v| *v = -*v);
                 match f {
                     SymmetricFactors::Double(values) => {
@@ -394,7 +440,9 @@ impl DirectSolver {
 
 /// Numeric `LDL^T` factorisation, in the precision of `values`, of the symmetric matrix with
 /// the lower triangle `lower` (values `values`), pivots of the wrong sign (by `signs`) or below
-/// `1e-14 diag_max` regularised.
+/// `1e-14 diag_max` regularised, into `l_values` (resized; any contents). `mem` keeps faer's
+/// workspace between calls with the same symbolic analysis.
+#[allow(clippy::too_many_arguments)]
 fn ldlt_numeric<T>(
     chol: &SymbolicCholesky<usize>,
     lower: &LowerPattern,
@@ -402,15 +450,23 @@ fn ldlt_numeric<T>(
     signs: &[i8],
     diag_max: T,
     par: faer::Par,
-) -> Result<Vec<T>, String>
+    l_values: &mut Vec<T>,
+    mem: &mut Option<MemBuffer>,
+) -> Result<(), String>
 where
     T: faer::traits::RealField + Copy + From<f32>,
 {
     let n = lower.col_ptr.len() - 1;
-    let mut l_values = vec![T::from(0.0); chol.len_val()];
-    let mut mem =
-        MemBuffer::try_new(chol.factorize_numeric_ldlt_scratch::<T>(par, Default::default()))
-            .map_err(|e| format!("out of memory: {e:?}"))?;
+    l_values.resize(chol.len_val(), T::from(0.0));
+    let req = chol.factorize_numeric_ldlt_scratch::<T>(par, Default::default());
+    if mem
+        .as_ref()
+        .is_none_or(|m| m.len() < req.unaligned_bytes_required())
+    {
+        *mem = None;
+        *mem = Some(MemBuffer::try_new(req).map_err(|e| format!("out of memory: {e:?}"))?);
+    }
+    let mem = mem.as_mut().expect("set above");
     let sym = SymbolicSparseColMatRef::new_checked(n, n, &lower.col_ptr, None, &lower.row_idx);
     let a = SparseColMatRef::new(sym, values);
     let regularization = LdltRegularization {
@@ -419,16 +475,16 @@ where
         dynamic_regularization_epsilon: T::from(1e-14) * diag_max,
     };
     chol.factorize_numeric_ldlt(
-        &mut l_values,
+        l_values,
         a,
         Side::Lower,
         regularization,
         par,
-        MemStack::new(&mut mem),
+        MemStack::new(mem),
         Default::default(),
     )
     .map_err(|e| format!("numeric factorisation: {e:?}"))?;
-    Ok(l_values)
+    Ok(())
 }
 
 /// `out = b - A x` for the matrix of `pattern` and `values`; returns `max |out|`.

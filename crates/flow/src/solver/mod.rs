@@ -23,6 +23,7 @@ pub mod projection;
 pub mod quasi_steady;
 pub mod solution;
 pub mod stokes;
+pub mod supernodal;
 pub mod transient;
 pub(crate) mod vector_state;
 pub mod window;
