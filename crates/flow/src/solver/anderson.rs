@@ -18,6 +18,9 @@ pub struct Anderson {
     d_g: VecDeque<Vec<f64>>,
     last_f: Vec<f64>,
     last_g: Vec<f64>,
+    /// `gram[i][j] = dF_i . dF_j`, kept with the history so that each step computes only the
+    /// new difference's products.
+    gram: VecDeque<VecDeque<f64>>,
     /// A spare vector for the next residual.
     scratch: Vec<f64>,
     best: f64,
@@ -34,6 +37,27 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
         .map(|(a, b)| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>())
         .collect();
     partial.iter().sum()
+}
+
+/// The products `a . b_k` for every `b_k` of `bs`, in one pass: each is summed in the same
+/// fixed chunks and order as [`dot`], so it equals `dot(a, b_k)` to the bit.
+fn dots(a: &[f64], bs: &[&[f64]]) -> Vec<f64> {
+    let m = bs.len();
+    let partial: Vec<Vec<f64>> = a
+        .par_chunks(CHUNK)
+        .enumerate()
+        .map(|(q, ac)| {
+            let start = q * CHUNK;
+            let mut acc = vec![0.0; m];
+            for (acc, b) in acc.iter_mut().zip(bs) {
+                for (x, y) in ac.iter().zip(&b[start..start + ac.len()]) {
+                    *acc += x * y;
+                }
+            }
+            acc
+        })
+        .collect();
+    (0..m).map(|k| partial.iter().map(|p| p[k]).sum()).collect()
 }
 
 /// `out = a - b`, reusing `out`'s allocation.
@@ -57,6 +81,7 @@ impl Anderson {
             d_g: VecDeque::new(),
             last_f: Vec::new(),
             last_g: Vec::new(),
+            gram: VecDeque::new(),
             scratch: Vec::new(),
             best: f64::INFINITY,
         }
@@ -71,11 +96,16 @@ impl Anderson {
         if norm > 1e2 * self.best {
             self.d_f.clear();
             self.d_g.clear();
+            self.gram.clear();
         }
         self.best = self.best.min(norm);
         if self.depth > 0 && !self.last_f.is_empty() {
             // Reuse the oldest difference vectors once the history is full.
             let (mut df, mut dg) = if self.d_f.len() >= self.depth {
+                self.gram.pop_front();
+                self.gram.iter_mut().for_each(|row| {
+                    row.pop_front();
+                });
                 (
                     self.d_f.pop_front().unwrap_or_default(),
                     self.d_g.pop_front().unwrap_or_default(),
@@ -87,6 +117,14 @@ impl Anderson {
             difference_into(&mut dg, g, &self.last_g);
             self.d_f.push_back(df);
             self.d_g.push_back(dg);
+            // The new difference's products with the history (itself included).
+            let new = self.d_f.back().expect("pushed above");
+            let others: Vec<&[f64]> = self.d_f.iter().map(|v| v.as_slice()).collect();
+            let row = dots(new, &others);
+            for (r, &v) in self.gram.iter_mut().zip(&row) {
+                r.push_back(v);
+            }
+            self.gram.push_back(row.into_iter().collect());
         }
         let m = self.d_f.len();
         x.copy_from_slice(g);
@@ -94,15 +132,16 @@ impl Anderson {
             // Normal equations of the small least-squares problem, with a ridge against
             // collinear columns.
             let mut a = vec![0.0; m * m];
-            let mut b = vec![0.0; m];
             for i in 0..m {
                 for j in 0..=i {
-                    let v = dot(&self.d_f[i], &self.d_f[j]);
+                    // dF_i . dF_j, computed when the later of the two entered the history.
+                    let v = self.gram[i][j];
                     a[i * m + j] = v;
                     a[j * m + i] = v;
                 }
-                b[i] = dot(&self.d_f[i], &f);
             }
+            let history: Vec<&[f64]> = self.d_f.iter().map(|v| v.as_slice()).collect();
+            let mut b = dots(&f, &history);
             let scale = (0..m).map(|i| a[i * m + i]).fold(0.0, f64::max);
             for i in 0..m {
                 a[i * m + i] += 1e-10 * scale + f64::MIN_POSITIVE;
@@ -121,6 +160,7 @@ impl Anderson {
             } else {
                 self.d_f.clear();
                 self.d_g.clear();
+                self.gram.clear();
             }
         }
         self.scratch = std::mem::replace(&mut self.last_f, f);

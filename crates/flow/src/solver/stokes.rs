@@ -3,6 +3,8 @@
 
 use std::time::Instant;
 
+use rayon::prelude::*;
+
 use super::anderson::Anderson;
 use super::assemble::{assemble, fluxes, natural_scaling, GatherStencil, Lagged, State, System};
 use super::gradient::LsGradient;
@@ -369,19 +371,25 @@ pub fn solve_pose(
             rates.clear();
         }
         prev_change = change;
-        for c in 0..n {
-            zx[3 * c] = x.u[c][0] / us;
-            zx[3 * c + 1] = x.u[c][1] / us;
-            zx[3 * c + 2] = x.p[c] / ps;
-            zy[3 * c] = y.u[c][0] / us;
-            zy[3 * c + 1] = y.u[c][1] / us;
-            zy[3 * c + 2] = y.p[c] / ps;
-        }
+        let to_mixing = |s: &State, z: &mut [f64]| {
+            z.par_chunks_mut(3)
+                .zip(s.u.par_iter().zip(s.p.par_iter()))
+                .for_each(|(z, (u, p))| {
+                    z[0] = u[0] / us;
+                    z[1] = u[1] / us;
+                    z[2] = p / ps;
+                });
+        };
+        to_mixing(&x, &mut zx);
+        to_mixing(&y, &mut zy);
         anderson.step(&mut zx, &zy);
-        for c in 0..n {
-            x.u[c] = [zx[3 * c] * us, zx[3 * c + 1] * us];
-            x.p[c] = zx[3 * c + 2] * ps;
-        }
+        x.u.par_iter_mut()
+            .zip(x.p.par_iter_mut())
+            .zip(zx.par_chunks(3))
+            .for_each(|((u, p), z)| {
+                *u = [z[0] * us, z[1] * us];
+                *p = z[2] * ps;
+            });
     }
     if !converged {
         return Err(FlowError::NotConverged {
