@@ -5,11 +5,25 @@
 //! blocks of the cells in `neighbours(c)` (sorted, `c` included), so the position of entry
 //! `(3r + i, 3c + j)` is `col_ptr[3c + j] + 3 pos(r, c) + i`.
 
+use std::ops::Deref;
+use std::sync::Arc;
+
 use super::links::Links;
 
 /// The block pattern and the value positions of each link.
+///
+/// The structure (which blocks exist) is shared: within a [`window`](super::window) of rotor
+/// angles every pose has the same one, and only the links' positions in it are per pose.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct BlockPattern {
+    structure: Arc<BlockStructure>,
+    /// For each link: position of `n` in `p`'s list and of `p` in `n`'s list.
+    link_pos: Vec<[usize; 2]>,
+}
+
+/// Which 3x3 blocks a [`BlockPattern`] holds.
+#[derive(Debug, PartialEq, Eq)]
+pub struct BlockStructure {
     /// Column pointers (length `3 n + 1`).
     pub col_ptr: Vec<usize>,
     /// Row indices, sorted within each column.
@@ -20,14 +34,44 @@ pub struct BlockPattern {
     nb: Vec<usize>,
     /// Position of the diagonal block of each cell in its own list.
     diag: Vec<usize>,
-    /// For each link: position of `n` in `p`'s list and of `p` in `n`'s list.
-    link_pos: Vec<[usize; 2]>,
     /// For each entry `c` of cell `r`'s list (`nb[nb_offsets[r] + k]`), the position of `r` in
     /// `c`'s list: row access to the column-stored blocks.
     transposed: Vec<usize>,
 }
 
+impl Deref for BlockPattern {
+    type Target = BlockStructure;
+
+    fn deref(&self) -> &BlockStructure {
+        &self.structure
+    }
+}
+
+impl BlockStructure {
+    /// Position of block row cell `r` in column cell `c`'s list.
+    fn pos(&self, r: usize, c: usize) -> Option<usize> {
+        self.nb[self.nb_offsets[c]..self.nb_offsets[c + 1]]
+            .binary_search(&r)
+            .ok()
+    }
+}
+
 impl BlockPattern {
+    /// The pattern of `links` in the structure of `other`, or `None` when a link's blocks are
+    /// missing from it.
+    pub fn in_structure_of(other: &BlockPattern, links: &Links) -> Option<Self> {
+        let structure = Arc::clone(&other.structure);
+        let link_pos = links
+            .links
+            .iter()
+            .map(|l| Some([structure.pos(l.n, l.p)?, structure.pos(l.p, l.n)?]))
+            .collect::<Option<Vec<_>>>()?;
+        Some(Self {
+            structure,
+            link_pos,
+        })
+    }
+
     /// The pattern of `links`.
     pub fn new(links: &Links) -> Self {
         Self::with_extra_blocks(links, &[])
@@ -91,13 +135,15 @@ impl BlockPattern {
             }
         }
         BlockPattern {
-            col_ptr,
-            row_idx,
-            nb_offsets,
-            nb,
-            diag,
+            structure: Arc::new(BlockStructure {
+                col_ptr,
+                row_idx,
+                nb_offsets,
+                nb,
+                diag,
+                transposed,
+            }),
             link_pos,
-            transposed,
         }
     }
 
@@ -133,7 +179,8 @@ impl BlockPattern {
 
     /// Whether `other` has the same sparsity structure (so a symbolic factorisation carries over).
     pub fn same_structure(&self, other: &BlockPattern) -> bool {
-        self.col_ptr == other.col_ptr && self.row_idx == other.row_idx
+        Arc::ptr_eq(&self.structure, &other.structure)
+            || (self.col_ptr == other.col_ptr && self.row_idx == other.row_idx)
     }
 
     /// The block list of column cell `c`.

@@ -27,6 +27,8 @@ pub struct PatternWindow {
     pairs: Vec<[usize; 2]>,
     /// Per interface, the rotor angles `[low, high]` the window covers, rad.
     range: Vec<[f64; 2]>,
+    /// The pattern of the last pose, whose structure every pose of the window shares.
+    pattern: Option<BlockPattern>,
 }
 
 /// Whether `[a0, a1)` and `[b0, b1)` intersect on the circle (both shorter than a turn).
@@ -65,6 +67,7 @@ impl PatternWindow {
     fn centre(&mut self, mesh: &Mesh, pose: &Pose) {
         self.pairs.clear();
         self.range.clear();
+        self.pattern = None;
         for itf in &mesh.interfaces {
             let a = pose.zone_angles[itf.rotor_zone];
             let half = WINDOW_FACES * TAU / itf.rotor_intervals.len().max(1) as f64;
@@ -83,7 +86,14 @@ impl PatternWindow {
             self.centre(mesh, pose);
         }
         let links = Links::new(mesh, pose);
-        let pattern = BlockPattern::with_extra_blocks(&links, &self.pairs);
+        // Inside the window the structure is the same for every pose (the links' pairs lie
+        // within the window's): build it once, then only place each pose's links in it.
+        let pattern = self
+            .pattern
+            .as_ref()
+            .and_then(|p| BlockPattern::in_structure_of(p, &links))
+            .unwrap_or_else(|| BlockPattern::with_extra_blocks(&links, &self.pairs));
+        self.pattern = Some(pattern.clone());
         PoseOperators::with_pattern(links, pattern)
     }
 }
