@@ -20,7 +20,12 @@
 //!   triangular solves, one per Picard iteration, read the whole factor (27 million entries at
 //!   91k cells) and are limited by memory traffic: `f32` halves it. Residuals, iterates and the
 //!   projection stay `f64`, so only the preconditioner is rounded, which changes neither the
-//!   iteration counts nor the converged solution (`solver::tests::factorisation`).
+//!   iteration counts nor the converged solution (`solver::tests::factorisation`). faer does
+//!   the symbolic analysis (AMD ordering, supernodes); the numeric factorisation
+//!   ([`supernodal_factor`](super::supernodal_factor)) and the triangular solves
+//!   ([`supernodal`](super::supernodal)) are our own two-thread code on faer's supernodal
+//!   value layout, with faer's pivot regularisation. faer factorises the double-precision
+//!   `LDL^T` (and the single-precision one of a simplicial analysis).
 //! - [`Factorisation::Lu`]: faer's sparse LU of `K` itself (COLAMD ordering, partial pivoting).
 //!
 //! The symbolic analysis (fill-reducing ordering, elimination structure) is reused for every
@@ -46,6 +51,7 @@ use super::params::Factorisation;
 use super::pattern::BlockPattern;
 use super::projection::MassProjection;
 use super::supernodal::{SolveScratch, SupernodalSolve};
+use super::supernodal_factor::{FactorScratch, Regularisation, SupernodalFactor};
 use crate::error::FlowError;
 
 /// Row and unknown scaling of an assembled system: viscosity and length scales, Pa s and m.
@@ -154,6 +160,9 @@ pub struct DirectSolver {
     /// Our own two-thread solve with the single-precision supernodal factors.
     supernodal: Option<SupernodalSolve>,
     supernodal_scratch: SolveScratch,
+    /// Our own two-thread numeric factorisation into the supernodal layout (single precision).
+    supernodal_factor: Option<SupernodalFactor>,
+    supernodal_factor_scratch: FactorScratch,
     /// faer's workspace of the numeric `LDL^T` factorisation.
     factor_scratch: Option<MemBuffer>,
     /// The pressure projection that makes converged iterates conserve mass exactly.
@@ -229,8 +238,8 @@ impl DirectSolver {
                 | (Symbolic::Ldlt(..), Factorisation::SymmetricLdlt
                     | Factorisation::SymmetricLdltSingle)));
         // Free the old factors first: at paper resolution they take gigabytes. With the same
-        // symbolic analysis, the symmetric factors' storage is refilled instead (faer zeroes
-        // it), which spares the page faults of a fresh quarter-gigabyte allocation.
+        // symbolic analysis, the symmetric factors' storage is refilled instead (every
+        // factorisation overwrites it), which spares the page faults of a fresh quarter-gigabyte allocation.
         let mut storage = match self.lu.take() {
             Some((Factors::Ldlt(f), ..)) if reuse => Some(f),
             _ => None,
@@ -238,6 +247,7 @@ impl DirectSolver {
         if !reuse {
             self.symbolic = None;
             self.supernodal = None;
+            self.supernodal_factor = None;
             self.factor_scratch = None;
             let t = std::time::Instant::now();
             let sym = match self.kind {
@@ -271,6 +281,10 @@ impl DirectSolver {
                     )
                     .map_err(|e| err(format!("symbolic analysis: {e:?}")))?;
                     self.supernodal = SupernodalSolve::new(&chol);
+                    self.supernodal_factor = self
+                        .supernodal
+                        .as_ref()
+                        .and_then(|sn| SupernodalFactor::new(sn, &lower.col_ptr, &lower.row_idx));
                     Symbolic::Ldlt(Box::new((lower, chol)))
                 }
             };
@@ -327,17 +341,28 @@ impl DirectSolver {
                         Some(SymmetricFactors::Single(v)) => v,
                         _ => Vec::new(),
                     };
-                    ldlt_numeric(
-                        chol,
-                        lower,
-                        &single,
-                        &signs,
-                        diag_max as f32,
-                        par,
-                        &mut out,
-                        mem,
-                    )
-                    .map_err(err)?;
+                    if let (Some(sn), Some(fac)) = (&self.supernodal, &self.supernodal_factor) {
+                        let diag_max = diag_max as f32;
+                        let reg = Regularisation {
+                            delta: 1e-10 * diag_max,
+                            epsilon: 1e-14 * diag_max,
+                        };
+                        let scratch = &mut self.supernodal_factor_scratch;
+                        fac.factorize(sn, &single, &signs, reg, &mut out, scratch)
+                            .map_err(err)?;
+                    } else {
+                        ldlt_numeric(
+                            chol,
+                            lower,
+                            &single,
+                            &signs,
+                            diag_max as f32,
+                            par,
+                            &mut out,
+                            mem,
+                        )
+                        .map_err(err)?;
+                    }
                     SymmetricFactors::Single(out)
                 } else {
                     let mut out = match storage.take() {

@@ -24,6 +24,7 @@ pub mod quasi_steady;
 pub mod solution;
 pub mod stokes;
 pub mod supernodal;
+pub mod supernodal_factor;
 pub mod transient;
 pub(crate) mod vector_state;
 pub mod window;

@@ -24,29 +24,29 @@ use faer::sparse::linalg::cholesky::{SymbolicCholesky, SymbolicCholeskyRaw};
 /// The supernodal structure of a factor in compact form, with the two-thread schedule.
 #[derive(Debug, Clone)]
 pub struct SupernodalSolve {
-    n: usize,
+    pub(crate) n: usize,
     /// `x[i] = rhs[perm_fwd[i]]`; empty for the identity.
-    perm_fwd: Vec<u32>,
+    pub(crate) perm_fwd: Vec<u32>,
     /// First column of each supernode, `n_supernodes + 1` entries.
-    begin: Vec<u32>,
+    pub(crate) begin: Vec<u32>,
     /// Start of each supernode's values, `n_supernodes + 1` entries.
-    val_ptr: Vec<usize>,
+    pub(crate) val_ptr: Vec<usize>,
     /// Start of each supernode's below-diagonal rows in `rows`, `n_supernodes + 1` entries.
-    row_ptr: Vec<usize>,
+    pub(crate) row_ptr: Vec<usize>,
     /// Below-diagonal row indices of every supernode.
-    rows: Vec<u32>,
-    schedule: Schedule,
+    pub(crate) rows: Vec<u32>,
+    pub(crate) schedule: Schedule,
 }
 
 /// Which supernodes each thread takes.
 #[derive(Debug, Clone, Default)]
-struct Schedule {
+pub(crate) struct Schedule {
     /// Per bin, its pieces as supernode ranges `[first, last]` (inclusive) in increasing order.
-    bins: [Vec<(usize, usize)>; 2],
+    pub(crate) bins: [Vec<(usize, usize)>; 2],
     /// The supernodes outside every piece, in increasing order.
-    top: Vec<usize>,
+    pub(crate) top: Vec<usize>,
     /// The columns of the top supernodes, in increasing order.
-    top_columns: Vec<u32>,
+    pub(crate) top_columns: Vec<u32>,
 }
 
 /// Scratch of one solve: the permuted right-hand side, the per-bin accumulators of the top
@@ -97,12 +97,12 @@ impl SupernodalSolve {
         Some(this)
     }
 
-    fn n_supernodes(&self) -> usize {
+    pub(crate) fn n_supernodes(&self) -> usize {
         self.begin.len() - 1
     }
 
     /// The supernode holding column `c`.
-    fn supernode_of_column(&self, c: u32) -> usize {
+    pub(crate) fn supernode_of_column(&self, c: u32) -> usize {
         self.begin.partition_point(|&b| b <= c) - 1
     }
 
@@ -405,7 +405,7 @@ fn dot(a: &[f32], b: &[f32]) -> f32 {
 }
 
 /// A slice two threads write at disjoint places.
-struct SharedSlice {
+pub(crate) struct SharedSlice {
     ptr: *mut f32,
     len: usize,
 }
@@ -414,7 +414,7 @@ struct SharedSlice {
 unsafe impl Sync for SharedSlice {}
 
 impl SharedSlice {
-    fn new(x: &mut [f32]) -> Self {
+    pub(crate) fn new(x: &mut [f32]) -> Self {
         Self {
             ptr: x.as_mut_ptr(),
             len: x.len(),
@@ -424,7 +424,7 @@ impl SharedSlice {
     /// # Safety
     /// No other thread may access element `i` meanwhile.
     #[allow(clippy::mut_from_ref)]
-    unsafe fn at(&self, i: usize) -> &mut f32 {
+    pub(crate) unsafe fn at(&self, i: usize) -> &mut f32 {
         assert!(i < self.len);
         // SAFETY: in bounds; exclusive by the caller's guarantee.
         unsafe { &mut *self.ptr.add(i) }
@@ -433,15 +433,23 @@ impl SharedSlice {
     /// # Safety
     /// No other thread may access elements `start..start + len` meanwhile.
     #[allow(clippy::mut_from_ref)]
-    unsafe fn range(&self, start: usize, len: usize) -> &mut [f32] {
+    pub(crate) unsafe fn range(&self, start: usize, len: usize) -> &mut [f32] {
         assert!(start + len <= self.len);
         // SAFETY: in bounds; exclusive by the caller's guarantee.
         unsafe { std::slice::from_raw_parts_mut(self.ptr.add(start), len) }
     }
+
+    /// # Safety
+    /// No other thread may write elements `start..start + len` meanwhile.
+    pub(crate) unsafe fn range_ref(&self, start: usize, len: usize) -> &[f32] {
+        assert!(start + len <= self.len);
+        // SAFETY: in bounds; not written meanwhile by the caller's guarantee.
+        unsafe { std::slice::from_raw_parts(self.ptr.add(start), len) }
+    }
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use faer::dyn_stack::{MemBuffer, MemStack};
     use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
     use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, LdltRef, SymmetricOrdering};
@@ -454,7 +462,7 @@ mod tests {
     /// with three unknowns each, like the flow's: a viscous Laplacian on the two velocity
     /// components, a gradient coupling to the pressure and a negative pressure Laplacian, with
     /// some cells' coefficients varied so the factor is not symmetric in the grid.
-    fn saddle_point(m: usize) -> (usize, Vec<usize>, Vec<usize>, Vec<f64>) {
+    pub(crate) fn saddle_point(m: usize) -> (usize, Vec<usize>, Vec<usize>, Vec<f64>) {
         let cells = m * m;
         let n = 3 * cells;
         let mut cols: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
@@ -514,21 +522,28 @@ mod tests {
         (n, col_ptr, row_idx, values)
     }
 
-    /// Our solve against faer's with the same single-precision factors, and bit-identical
-    /// on one and two threads.
-    #[test]
-    fn matches_faer_and_does_not_depend_on_threads() {
-        let (n, col_ptr, row_idx, values) = saddle_point(60);
-        let sym = SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx);
-        let chol = factorize_symbolic_cholesky(
-            sym,
-            Side::Lower,
-            SymmetricOrdering::Amd,
-            Default::default(),
-        )
-        .unwrap();
+    /// faer's symbolic analysis (AMD ordering) of the lower triangle `sym`.
+    pub(crate) fn analyse(sym: SymbolicSparseColMatRef<'_, usize>) -> SymbolicCholesky<usize> {
+        factorize_symbolic_cholesky(sym, Side::Lower, SymmetricOrdering::Amd, Default::default())
+            .unwrap()
+    }
+
+    /// The flow's expected pivot signs: `-1` on every third (continuity) row, else `+1`.
+    pub(crate) fn flow_signs(n: usize) -> Vec<i8> {
+        (0..n).map(|i| if i % 3 == 2 { -1 } else { 1 }).collect()
+    }
+
+    /// faer's single-precision `LDL^T` factor of the matrix with the lower triangle `sym`,
+    /// `values`, pivots regularised towards `signs` with `delta` and `epsilon`.
+    pub(crate) fn faer_single(
+        chol: &SymbolicCholesky<usize>,
+        sym: SymbolicSparseColMatRef<'_, usize>,
+        values: &[f64],
+        signs: &[i8],
+        delta: f32,
+        epsilon: f32,
+    ) -> Vec<f32> {
         let single: Vec<f32> = values.iter().map(|&v| v as f32).collect();
-        let signs: Vec<i8> = (0..n).map(|i| if i % 3 == 2 { -1 } else { 1 }).collect();
         let mut l = vec![0.0f32; chol.len_val()];
         let mut mem = MemBuffer::new(
             chol.factorize_numeric_ldlt_scratch::<f32>(Par::Seq, Default::default()),
@@ -538,15 +553,27 @@ mod tests {
             SparseColMatRef::new(sym, &single),
             Side::Lower,
             LdltRegularization {
-                dynamic_regularization_signs: Some(&signs),
-                dynamic_regularization_delta: 1e-10,
-                dynamic_regularization_epsilon: 1e-14,
+                dynamic_regularization_signs: Some(signs),
+                dynamic_regularization_delta: delta,
+                dynamic_regularization_epsilon: epsilon,
             },
             Par::Seq,
             MemStack::new(&mut mem),
             Default::default(),
         )
         .unwrap();
+        l
+    }
+
+    /// Our solve against faer's with the same single-precision factors, and bit-identical
+    /// on one and two threads.
+    #[test]
+    fn matches_faer_and_does_not_depend_on_threads() {
+        let (n, col_ptr, row_idx, values) = saddle_point(60);
+        let sym = SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx);
+        let chol = analyse(sym);
+        let signs = flow_signs(n);
+        let l = faer_single(&chol, sym, &values, &signs, 1e-10, 1e-14);
         let ours = SupernodalSolve::new(&chol).expect("supernodal with a postorder");
         assert!(ours.schedule.bins.iter().all(|b| !b.is_empty()));
         // A right-hand side in the flow's sign convention: `flip` negates every third entry.
