@@ -326,9 +326,7 @@ impl SupernodalFactor {
                 matmul(u, Accum::Replace, x, y.transpose(), 1.0f32, par);
                 for t in 0..w {
                     let col = &mut b[loc[t] as usize * nr..][..nr];
-                    for (&i, &u) in loc[t..].iter().zip(&update[t * q + t..(t + 1) * q]) {
-                        col[i as usize] -= u;
-                    }
+                    subtract_at(col, &loc[t..], &update[t * q + t..(t + 1) * q]);
                 }
             } else {
                 // Per column: the update as a sum of contiguous columns of L_d (which
@@ -347,9 +345,7 @@ impl SupernodalFactor {
                         }
                     }
                     let col = &mut b[loc[t] as usize * nr..][..nr];
-                    for (&i, &u) in loc[t..].iter().zip(update.iter()) {
-                        col[i as usize] -= u;
-                    }
+                    subtract_at(col, &loc[t..], update);
                 }
             }
         }
@@ -413,6 +409,25 @@ impl SupernodalFactor {
             }
         }
         Ok(())
+    }
+}
+
+/// `col[at[i]] -= u[i]`, `at` increasing; without the indices when they are consecutive (the
+/// common case of rows within one supernode), so the loop vectorises.
+#[inline]
+fn subtract_at(col: &mut [f32], at: &[u32], u: &[f32]) {
+    let (Some(&first), Some(&last)) = (at.first(), at.last()) else {
+        return;
+    };
+    if (last - first) as usize + 1 == at.len() {
+        let dst = &mut col[first as usize..=last as usize];
+        for (x, &v) in dst.iter_mut().zip(u) {
+            *x -= v;
+        }
+    } else {
+        for (&i, &v) in at.iter().zip(u) {
+            col[i as usize] -= v;
+        }
     }
 }
 
