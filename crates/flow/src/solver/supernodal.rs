@@ -1,4 +1,5 @@
-//! Triangular solves with faer's supernodal `LDL^T` factors in single precision, on two threads.
+//! Triangular solves with supernodal `LDL^T` factors in faer's layout (computed by faer or by
+//! [`supernodal_factor`](super::supernodal_factor)) in single precision, on two threads.
 //!
 //! The preconditioner's solve reads the whole factor (62 million entries at 181k cells) once
 //! forward and once backward, and does two flops per entry read: it is bound by memory
@@ -9,7 +10,7 @@
 //! fused into the forward pass.
 //!
 //! **Two threads.** The supernodes are numbered in a postorder of the elimination tree, so
-//! every subtree is a contiguous range of supernodes and columns. [`Schedule`] picks disjoint
+//! every subtree is a contiguous range of supernodes and columns. `Schedule` picks disjoint
 //! subtrees ("pieces") that carry almost all the work and deals them into two balanced bins;
 //! the remaining supernodes (the "top", ancestors of pieces) are done in order after the
 //! pieces in the forward pass and before them in the backward pass. In the forward pass a

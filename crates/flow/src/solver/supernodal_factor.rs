@@ -16,7 +16,7 @@
 //! `epsilon` becomes `delta`, one of expected sign `-1` not below `-epsilon` becomes `-delta`,
 //! and without an expected sign a pivot within `epsilon` of zero becomes `delta` with its sign.
 //!
-//! **Two threads** take the two bins of the solve's [`Schedule`](super::supernodal::Schedule):
+//! **Two threads** take the two bins of the solve's `Schedule` ([`supernodal`](super::supernodal)):
 //! a piece is a subtree, so all the descendants that update one of its supernodes lie in the
 //! same piece, and each supernode writes only its own block. The top supernodes follow once
 //! both bins are done, their large dense kernels on a fixed two-way split. Every supernode's
