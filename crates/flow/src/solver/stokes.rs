@@ -462,17 +462,21 @@ fn polish(
     iteration: usize,
 ) -> Result<(), FlowError> {
     let pattern = &ops.pattern;
-    let mut gross = sys.rhs.iter().map(|b| b.abs()).collect::<Vec<_>>();
-    for (j, &xj) in x.iter().enumerate() {
-        for k in pattern.col_ptr[j]..pattern.col_ptr[j + 1] {
-            gross[pattern.row_idx[k]] += (sys.values[k] * xj).abs();
-        }
-    }
-    let scale = gross
-        .iter()
-        .skip(2)
-        .step_by(3)
-        .fold(0.0f64, |m, v| m.max(*v))
+    // The gross size of each continuity row, row by row in parallel through the transposed
+    // block positions.
+    let n = x.len() / 3;
+    let scale = (0..n)
+        .into_par_iter()
+        .map(|r| {
+            let mut g = sys.rhs[3 * r + 2].abs();
+            for (&c, &k) in pattern.blocks_of(r).iter().zip(pattern.transposed_of(r)) {
+                for j in 0..3 {
+                    g += (sys.values[pattern.at(c, k, 2, j)] * x[3 * c + j]).abs();
+                }
+            }
+            g
+        })
+        .reduce(|| 0.0, f64::max)
         .max(f64::MIN_POSITIVE);
     solver.projection.project(
         pattern,
