@@ -203,7 +203,13 @@ fn mixer_tracers_stay_in_the_fluid() {
 }
 
 /// The half-turn repetition on the real mixer mesh: the values of the flow at t = 0, each rotor
-/// node taking its half-turn partner's, are the flow solved at t = P (to the solver's tolerance).
+/// node taking its half-turn partner's, are the flow solved at t = P.
+///
+/// Both are converged far below the default tolerance, so that what is compared is the two
+/// discrete solutions: at 1e-10 they agree to 1e-8 of each column's scale. At the default 1e-6
+/// (a relative change of velocity and pressure) the velocity gradients at the re-entrant corner
+/// cells, where the flow is singular, still differ by about 1e-3 of their column's largest value
+/// between two solves from rest.
 #[test]
 #[cfg_attr(debug_assertions, ignore = "heavy: run with --release")]
 fn mixer_flow_repeats_after_half_a_turn() {
@@ -212,8 +218,11 @@ fn mixer_flow_repeats_after_half_a_turn() {
         ..Default::default()
     };
     let period = geometry.half_turn_period().unwrap();
-    let mut solver =
-        QuasiSteadySolver::new(geometry.mesh().unwrap(), FlowParams::default()).unwrap();
+    let params = FlowParams {
+        tolerance: 1e-10,
+        ..Default::default()
+    };
+    let mut solver = QuasiSteadySolver::new(geometry.mesh().unwrap(), params).unwrap();
     let mesh = solver.mesh().clone();
     let first = solver.solve_at_time(0.0, &NoProgress).unwrap();
     let map = TrackingMap::new(&mesh, &first).unwrap();
@@ -234,5 +243,5 @@ fn mixer_flow_repeats_after_half_a_turn() {
         }
     }
     println!("largest difference after a half turn, relative to each column's scale: {worst:.2e}");
-    assert!(worst < 1e-3, "{worst}");
+    assert!(worst < 1e-6, "{worst}");
 }
