@@ -50,7 +50,7 @@ use rayon::prelude::*;
 use super::params::Factorisation;
 use super::pattern::BlockPattern;
 use super::projection::MassProjection;
-use super::supernodal::{SolveScratch, SupernodalSolve};
+use super::supernodal::{workspace, SolveScratch, SupernodalSolve};
 use super::supernodal_factor::{FactorScratch, Regularisation, SupernodalFactor};
 use crate::error::FlowError;
 
@@ -342,11 +342,7 @@ impl DirectSolver {
                         _ => Vec::new(),
                     };
                     if let (Some(sn), Some(fac)) = (&self.supernodal, &self.supernodal_factor) {
-                        let diag_max = diag_max as f32;
-                        let reg = Regularisation {
-                            delta: 1e-10 * diag_max,
-                            epsilon: 1e-14 * diag_max,
-                        };
+                        let reg = Regularisation::relative_to(diag_max as f32);
                         let scratch = &mut self.supernodal_factor_scratch;
                         fac.factorize(sn, &single, &signs, reg, &mut out, scratch)
                             .map_err(err)?;
@@ -412,6 +408,13 @@ impl DirectSolver {
                 let Some((_, Symbolic::Ldlt(analysis))) = &self.symbolic else {
                     unreachable!("LDLT factors come with their symbolic analysis");
                 };
+                if let (SymmetricFactors::Single(values), Some(sn)) = (f, &self.supernodal) {
+                    let flip = |i: usize| row_sign(i) as f32;
+                    sn.solve_in_place(values, rhs, flip, &mut self.supernodal_scratch);
+                    self.solve_count += 1;
+                    self.solve_total_seconds += t.elapsed().as_secs_f64();
+                    return;
+                }
                 let chol = &analysis.1;
                 let par = faer::get_global_parallelism();
                 let mem = self.scratch.get_or_insert_with(|| {
@@ -420,13 +423,6 @@ impl DirectSolver {
                             .or(chol.solve_in_place_scratch::<f32>(1, par)),
                     )
                 });
-                if let (SymmetricFactors::Single(values), Some(sn)) = (f, &self.supernodal) {
-                    let flip = |i: usize| row_sign(i) as f32;
-                    sn.solve_in_place(values, rhs, flip, &mut self.supernodal_scratch);
-                    self.solve_count += 1;
-                    self.solve_total_seconds += t.elapsed().as_secs_f64();
-                    return;
-                }
                 rhs.par_iter_mut().skip(2).step_by(3).for_each(|v| *v = -*v);
                 match f {
                     SymmetricFactors::Double(values) => {
@@ -483,15 +479,10 @@ where
 {
     let n = lower.col_ptr.len() - 1;
     l_values.resize(chol.len_val(), T::from(0.0));
-    let req = chol.factorize_numeric_ldlt_scratch::<T>(par, Default::default());
-    if mem
-        .as_ref()
-        .is_none_or(|m| m.len() < req.unaligned_bytes_required())
-    {
-        *mem = None;
-        *mem = Some(MemBuffer::try_new(req).map_err(|e| format!("out of memory: {e:?}"))?);
-    }
-    let mem = mem.as_mut().expect("set above");
+    let mem = workspace(
+        mem,
+        chol.factorize_numeric_ldlt_scratch::<T>(par, Default::default()),
+    )?;
     let sym = SymbolicSparseColMatRef::new_checked(n, n, &lower.col_ptr, None, &lower.row_idx);
     let a = SparseColMatRef::new(sym, values);
     let regularization = LdltRegularization {

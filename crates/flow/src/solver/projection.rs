@@ -115,10 +115,7 @@ impl MassProjection {
         let diag_max = (0..n)
             .map(|c| single[a.col_ptr[c]].abs())
             .fold(0.0f32, f32::max);
-        let reg = Regularisation {
-            delta: 1e-10 * diag_max,
-            epsilon: 1e-14 * diag_max,
-        };
+        let reg = Regularisation::relative_to(diag_max);
         let signs = vec![1i8; n];
         a.factor
             .factorize(

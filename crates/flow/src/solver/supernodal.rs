@@ -20,6 +20,9 @@
 //! its own range. The arithmetic and its order do not depend on the number of threads: one
 //! thread runs the two bins one after the other and gets the same bits.
 
+use std::ops::Range;
+
+use faer::dyn_stack::{MemBuffer, StackReq};
 use faer::sparse::linalg::cholesky::{SymbolicCholesky, SymbolicCholeskyRaw};
 
 /// The supernodal structure of a factor in compact form, with the two-thread schedule.
@@ -37,6 +40,41 @@ pub struct SupernodalSolve {
     /// Below-diagonal row indices of every supernode.
     pub(crate) rows: Vec<u32>,
     pub(crate) schedule: Schedule,
+}
+
+/// Where one supernode lies: its columns, its rows below the diagonal block, and its
+/// column-major block of `ncols + rows.len()` rows in the values.
+pub(crate) struct Supernode<'a> {
+    /// First column.
+    pub(crate) first: usize,
+    /// Number of columns.
+    pub(crate) ncols: usize,
+    /// Rows below the diagonal block, increasing.
+    pub(crate) rows: &'a [u32],
+    /// The block's range in the values.
+    pub(crate) values: Range<usize>,
+}
+
+impl Supernode<'_> {
+    /// Rows of the block (diagonal block included).
+    pub(crate) fn nrows(&self) -> usize {
+        self.ncols + self.rows.len()
+    }
+}
+
+/// `mem`, grown to hold `req` when it does not already: faer's workspaces kept between calls.
+pub(crate) fn workspace(
+    mem: &mut Option<MemBuffer>,
+    req: StackReq,
+) -> Result<&mut MemBuffer, String> {
+    if mem
+        .as_ref()
+        .is_none_or(|m| m.len() < req.unaligned_bytes_required())
+    {
+        *mem = None;
+        *mem = Some(MemBuffer::try_new(req).map_err(|e| format!("out of memory: {e:?}"))?);
+    }
+    Ok(mem.as_mut().expect("set above"))
 }
 
 /// Which supernodes each thread takes.
@@ -100,6 +138,17 @@ impl SupernodalSolve {
 
     pub(crate) fn n_supernodes(&self) -> usize {
         self.begin.len() - 1
+    }
+
+    /// The layout of supernode `s`.
+    pub(crate) fn supernode(&self, s: usize) -> Supernode<'_> {
+        let first = self.begin[s] as usize;
+        Supernode {
+            first,
+            ncols: self.begin[s + 1] as usize - first,
+            rows: &self.rows[self.row_ptr[s]..self.row_ptr[s + 1]],
+            values: self.val_ptr[s]..self.val_ptr[s + 1],
+        }
     }
 
     /// The supernode holding column `c`.
@@ -310,12 +359,10 @@ impl SupernodalSolve {
         outside: Option<(u32, &mut Vec<f32>)>,
         tmp: &mut Vec<f32>,
     ) {
-        let c0 = self.begin[s] as usize;
-        let nc = self.begin[s + 1] as usize - c0;
-        let rows = &self.rows[self.row_ptr[s]..self.row_ptr[s + 1]];
+        let sn = self.supernode(s);
+        let (c0, nc, rows, nr) = (sn.first, sn.ncols, sn.rows, sn.nrows());
         let m = rows.len();
-        let nr = nc + m;
-        let block = &values[self.val_ptr[s]..self.val_ptr[s + 1]];
+        let block = &values[sn.values];
         // SAFETY: the caller owns the columns of s.
         let xs = unsafe { x.range(c0, nc) };
         for j in 0..nc {
@@ -364,12 +411,10 @@ impl SupernodalSolve {
     /// # Safety
     /// No other thread may write the columns of `s` or the rows it reads.
     unsafe fn backward(&self, s: usize, values: &[f32], x: &SharedSlice, tmp: &mut Vec<f32>) {
-        let c0 = self.begin[s] as usize;
-        let nc = self.begin[s + 1] as usize - c0;
-        let rows = &self.rows[self.row_ptr[s]..self.row_ptr[s + 1]];
+        let sn = self.supernode(s);
+        let (c0, nc, rows, nr) = (sn.first, sn.ncols, sn.rows, sn.nrows());
         let m = rows.len();
-        let nr = nc + m;
-        let block = &values[self.val_ptr[s]..self.val_ptr[s + 1]];
+        let block = &values[sn.values];
         tmp.clear();
         // SAFETY: the rows below are ancestors' columns, final and not written now.
         tmp.extend(rows.iter().map(|&r| unsafe { *x.at(r as usize) }));

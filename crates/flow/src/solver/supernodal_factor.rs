@@ -32,7 +32,7 @@ use faer::linalg::triangular_solve::solve_unit_lower_triangular_in_place;
 use faer::prelude::{Reborrow, ReborrowMut};
 use faer::{Accum, MatMut, MatRef, Par};
 
-use super::supernodal::{SharedSlice, SupernodalSolve};
+use super::supernodal::{workspace, SharedSlice, SupernodalSolve};
 
 /// Sizes from which faer's dense kernels take over from plain loops.
 #[derive(Debug, Clone, Copy)]
@@ -59,6 +59,16 @@ pub struct Regularisation {
     pub delta: f32,
     /// Threshold below which a pivot is regularised, `|epsilon|`.
     pub epsilon: f32,
+}
+
+impl Regularisation {
+    /// The flow's rule: `delta = 1e-10` and `epsilon = 1e-14` of the largest diagonal entry.
+    pub fn relative_to(diag_max: f32) -> Self {
+        Self {
+            delta: 1e-10 * diag_max,
+            epsilon: 1e-14 * diag_max,
+        }
+    }
 }
 
 /// How the entries of the lower triangle of `A` and the descendants' updates reach each
@@ -270,14 +280,12 @@ impl SupernodalFactor {
         ws: &mut Workspace,
         par: Par,
     ) -> Result<(), String> {
-        let c0 = sn.begin[s] as usize;
-        let c1 = sn.begin[s + 1] as usize;
-        let nc = c1 - c0;
-        let pat = &sn.rows[sn.row_ptr[s]..sn.row_ptr[s + 1]];
+        let this = sn.supernode(s);
+        let (c0, nc, pat, nr) = (this.first, this.ncols, this.rows, this.nrows());
+        let c1 = c0 + nc;
         let m = pat.len();
-        let nr = nc + m;
         // SAFETY: the caller owns the block of s.
-        let b = unsafe { values.range(sn.val_ptr[s], nr * nc) };
+        let b = unsafe { values.range(this.values.start, nr * nc) };
         b.fill(0.0);
         for &(p, k) in &self.scatter[self.scatter_ptr[s]..self.scatter_ptr[s + 1]] {
             b[p as usize] += a[k as usize];
@@ -294,11 +302,10 @@ impl SupernodalFactor {
         }
         for &(d, p1) in &self.descendants[self.desc_ptr[s]..self.desc_ptr[s + 1]] {
             let (d, p1) = (d as usize, p1 as usize);
-            let dc = (sn.begin[d + 1] - sn.begin[d]) as usize;
-            let dpat = &sn.rows[sn.row_ptr[d]..sn.row_ptr[d + 1]];
-            let dnr = dc + dpat.len();
+            let desc = sn.supernode(d);
+            let (dc, dpat, dnr) = (desc.ncols, desc.rows, desc.nrows());
             // SAFETY: d is a finished descendant, not written meanwhile.
-            let ld = unsafe { values.range_ref(sn.val_ptr[d], dnr * dc) };
+            let ld = unsafe { values.range_ref(desc.values.start, dnr * dc) };
             let rows = &dpat[p1..];
             let q = rows.len();
             let w = rows.partition_point(|&r| (r as usize) < c1);
@@ -374,13 +381,7 @@ impl SupernodalFactor {
             }
         } else {
             let req = cholesky_in_place_scratch::<f32>(self.max_cols, par, Default::default());
-            if mem
-                .as_ref()
-                .is_none_or(|m| m.len() < req.unaligned_bytes_required())
-            {
-                *mem = Some(MemBuffer::try_new(req).map_err(|e| format!("out of memory: {e:?}"))?);
-            }
-            let mem = mem.as_mut().expect("set above");
+            let mem = workspace(mem, req)?;
             let blk = MatMut::from_column_major_slice_mut(b, nr, nc);
             let (mut top, mut bot) = blk.split_at_row_mut(nc);
             cholesky_in_place(
