@@ -60,7 +60,11 @@ impl BlockPattern {
     /// The pattern of `links` in the structure of `other`, or `None` when a link's blocks are
     /// missing from it.
     pub fn in_structure_of(other: &BlockPattern, links: &Links) -> Option<Self> {
-        let structure = Arc::clone(&other.structure);
+        Self::place(Arc::clone(&other.structure), links)
+    }
+
+    /// `links` placed in `structure`, or `None` when a link's blocks are missing from it.
+    fn place(structure: Arc<BlockStructure>, links: &Links) -> Option<Self> {
         let link_pos = links
             .links
             .iter()
@@ -106,20 +110,11 @@ impl BlockPattern {
             nb.extend_from_slice(&scratch);
             nb_offsets[c + 1] = nb.len();
         }
-        let pos = |r: usize, c: usize| -> usize {
-            nb[nb_offsets[c]..nb_offsets[c + 1]]
-                .binary_search(&r)
-                .expect("linked cells are block neighbours")
-        };
-        let link_pos = links
-            .links
-            .iter()
-            .map(|l| [pos(l.n, l.p), pos(l.p, l.n)])
-            .collect();
         let mut transposed = Vec::with_capacity(nb.len());
         for r in 0..n {
             for &c in &nb[nb_offsets[r]..nb_offsets[r + 1]] {
-                transposed.push(pos(r, c));
+                let k = nb[nb_offsets[c]..nb_offsets[c + 1]].binary_search(&r);
+                transposed.push(k.expect("the block lists are symmetric"));
             }
         }
         let mut col_ptr = Vec::with_capacity(3 * n + 1);
@@ -134,17 +129,15 @@ impl BlockPattern {
                 col_ptr.push(row_idx.len());
             }
         }
-        BlockPattern {
-            structure: Arc::new(BlockStructure {
-                col_ptr,
-                row_idx,
-                nb_offsets,
-                nb,
-                diag,
-                transposed,
-            }),
-            link_pos,
-        }
+        let structure = Arc::new(BlockStructure {
+            col_ptr,
+            row_idx,
+            nb_offsets,
+            nb,
+            diag,
+            transposed,
+        });
+        Self::place(structure, links).expect("linked cells are block neighbours")
     }
 
     /// For each block `(k, c)` of cell `r`'s list (`c = blocks_of(r)[k]`), the position of `r`
