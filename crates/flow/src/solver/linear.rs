@@ -18,7 +18,7 @@
 //!   pressure pin of a closed domain) become identity rows and columns.
 //! - [`Factorisation::SymmetricLdltSingle`]: the same `LDL^T` in single precision. The
 //!   triangular solves, one per Picard iteration, read the whole factor (27 million entries at
-//!   91k cells) and are limited by memory traffic: `f32` halves it. Residuals, iterates and the
+//!   91k cells) twice: `f32` halves that traffic. Residuals, iterates and the
 //!   projection stay `f64`, so only the preconditioner is rounded, which changes neither the
 //!   iteration counts nor the converged solution (`solver::tests::factorisation`). faer does
 //!   the symbolic analysis (AMD ordering, supernodes); the numeric factorisation

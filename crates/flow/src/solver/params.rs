@@ -53,10 +53,13 @@ pub struct FlowParams {
     /// (see [`FlowParams::factor_cost`]); 0 refactorises every iteration (plain Picard).
     pub refactor_ratio: f64,
     /// Cost of a numeric factorisation in units of one iteration with the current factors, for
-    /// the refactorisation decision (default 10, measured: at 20k cells a symmetric LDL^T
-    /// factorisation takes ~0.57 s, an iteration ~0.05 s). A fixed model rather than measured
-    /// wall-clock times, so that the iteration path, hence every number, is the same from run to
-    /// run and whatever the machine's load.
+    /// the refactorisation decision (default 10). A factorisation takes as long as 3-4
+    /// iterations at 20k-181k cells, but the savings the model expects from fresh factors are
+    /// optimistic, and 10 gave the least work on the meshes measured (20 costs more at n = 0.4;
+    /// 2 or 4 buy a few tenths of an iteration for more factorisations; see
+    /// docs/flow-performance.md). A fixed model rather than measured wall-clock times, so that
+    /// the iteration path, hence every number, is the same from run to run and whatever the
+    /// machine's load.
     pub factor_cost: f64,
     /// The factorisation that preconditions the linear solves (default
     /// [`Factorisation::SymmetricLdltSingle`]).

@@ -424,13 +424,20 @@ pub fn solve_pose(
     })
 }
 
+/// Contraction rates a factor is measured over before it may be replaced. Fresh factors restart
+/// the Anderson history, whose first steps contract erratically (ratios above 1 are common);
+/// judged on two rates, the rule refactorised again within three iterations, up to four times
+/// in a row near convergence at n = 0.2 and 181k cells (docs/flow-performance.md).
+const RATES_BEFORE_JUDGING: usize = 4;
+
 /// Whether renewing the factors now saves time. With `rho` the recent contraction per iteration
 /// (geometric mean of the last three), the remaining iterations are `ln(tol / change) / ln(rho)`;
 /// fresh factors cost `params.factor_cost` iterations and then contract at the rate measured
 /// after the last factorisation. Stagnation (`rho >= params.refactor_ratio`) always
-/// refactorises. Only iteration counts enter, never clock times, so the path is reproducible.
+/// refactorises. A factor is judged only after [`RATES_BEFORE_JUDGING`] rates measured with
+/// it. Only iteration counts enter, never clock times, so the path is reproducible.
 fn refactor_pays(rates: &[f64], change: f64, params: &FlowParams, solver: &DirectSolver) -> bool {
-    if rates.len() < 2 {
+    if rates.len() < RATES_BEFORE_JUDGING {
         return false;
     }
     let k = rates.len().min(3);

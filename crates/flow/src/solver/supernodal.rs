@@ -2,8 +2,10 @@
 //! [`supernodal_factor`](super::supernodal_factor)) in single precision, on two threads.
 //!
 //! The preconditioner's solve reads the whole factor (62 million entries at 181k cells) once
-//! forward and once backward, and does two flops per entry read: it is bound by memory
-//! traffic. faer's generic solve spends most of its time elsewhere, in the per-supernode calls
+//! forward and once backward, and does two flops per entry read; per supernode it also
+//! gathers and scatters the right-hand side's rows below the diagonal block, and those
+//! indexed accesses, not the reading of the factor, bound it (an `f16` copy of the factor,
+//! half the bytes, was slower; docs/flow-performance.md). faer's generic solve spends most of its time elsewhere, in the per-supernode calls
 //! of its dense kernels (tens of thousands of supernodes of a few columns each), and runs on one
 //! thread. This solve reads faer's factor values as they are (same layout, no copy) with
 //! plain loops over each supernode's columns, `u32` row indices, and the diagonal scaling
@@ -363,6 +365,7 @@ impl SupernodalSolve {
         let (c0, nc, rows, nr) = (sn.first, sn.ncols, sn.rows, sn.nrows());
         let m = rows.len();
         let block = &values[sn.values];
+        self.prefetch_block(s + 1, values);
         // SAFETY: the caller owns the columns of s.
         let xs = unsafe { x.range(c0, nc) };
         for j in 0..nc {
@@ -406,6 +409,27 @@ impl SupernodalSolve {
         }
     }
 
+    /// Asks the CPU to fetch the values of supernode `s` (if there is one) into the cache, so
+    /// that the next supernode's block arrives while this one is worked on: the blocks are
+    /// short (a few kilobytes) and the gathers and scatters between them break the hardware's
+    /// stream detection, so without it every block starts with a cache miss.
+    #[inline(always)]
+    fn prefetch_block(&self, s: usize, values: &[f32]) {
+        if s >= self.n_supernodes() {
+            return;
+        }
+        #[cfg(target_arch = "x86_64")]
+        {
+            use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+            let block = &values[self.val_ptr[s]..self.val_ptr[s + 1]];
+            // 16 f32 per 64-byte line.
+            for line in block.chunks(16) {
+                // SAFETY: prefetching is a hint on a valid address; it reads nothing.
+                unsafe { _mm_prefetch::<_MM_HINT_T0>(line.as_ptr().cast()) };
+            }
+        }
+    }
+
     /// Backward substitution of supernode `s`.
     ///
     /// # Safety
@@ -415,6 +439,8 @@ impl SupernodalSolve {
         let (c0, nc, rows, nr) = (sn.first, sn.ncols, sn.rows, sn.nrows());
         let m = rows.len();
         let block = &values[sn.values];
+        // The backward pass takes the supernodes in decreasing order.
+        self.prefetch_block(s.wrapping_sub(1), values);
         tmp.clear();
         // SAFETY: the rows below are ancestors' columns, final and not written now.
         tmp.extend(rows.iter().map(|&r| unsafe { *x.at(r as usize) }));
