@@ -6,7 +6,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use super::anderson::Anderson;
-use super::assemble::{assemble, fluxes, natural_scaling, GatherStencil, Lagged, State, System};
+use super::assemble::{fluxes, natural_scaling, Assembly, GatherStencil, Lagged, State, System};
 use super::gradient::LsGradient;
 use super::linear::{residual, DirectSolver, Scaling};
 use super::links::{BoundaryValue, Links};
@@ -144,17 +144,10 @@ fn unscale(sys: &System, x: &[f64], state: &mut State) {
 /// right, `tau ~ mu0 gdot_1`, but the power-law shear rate is `(tau / k)^(1/n)`: scales the
 /// velocity by that ratio at the largest shear rate, so Picard starts at the right magnitude
 /// instead of creeping towards it at the rate `1 - n` in log space.
-fn rescale_stress_driven(
-    ops: &PoseOperators,
-    params: &FlowParams,
-    y: &mut State,
-    mu0: f64,
-    scratch: &mut Lagged,
-) {
-    let n = ops.links.n_cells();
-    scratch.grad_u.resize(n, [[0.0; 2]; 2]);
-    ops.gradient.velocity(&ops.links, &y.u, &mut scratch.grad_u);
-    let g1 = scratch.grad_u.iter().map(shear_rate).fold(0.0, f64::max);
+fn rescale_stress_driven(ops: &PoseOperators, params: &FlowParams, y: &mut State, mu0: f64) {
+    let mut grad_u = vec![[[0.0; 2]; 2]; ops.links.n_cells()];
+    ops.gradient.velocity(&ops.links, &y.u, &mut grad_u);
+    let g1 = grad_u.iter().map(shear_rate).fold(0.0, f64::max);
     if g1 > 0.0 && g1.is_finite() {
         let g = (mu0 * g1 / params.consistency).powf(1.0 / params.power_law_index);
         let f = g / g1;
@@ -264,18 +257,26 @@ pub fn solve_pose(
             _ => natural_scaling(links, params, &lagged),
         };
         let inertia_terms = inertia.map(|t| (t.coefficient(), source.as_slice()));
-        assemble(
+        let assembly = Assembly {
             links,
-            &ops.pattern,
-            &ops.stencil,
+            pattern: &ops.pattern,
+            stencil: &ops.stencil,
             params,
-            &lagged,
+            lagged: &lagged,
             force,
-            inertia_terms,
+            inertia: inertia_terms,
             pin,
             scaling,
-            &mut sys,
-        );
+        };
+        scale_state(&x, scaling, pin, &mut xs);
+        // Only a factorisation needs the matrix values: with the old factors the residual
+        // comes matrix-free (the same bits, see `Assembly::residual`).
+        if refactor {
+            assembly.matrix(&mut sys);
+            residual(&ops.pattern, &sys.values, &xs, &sys.rhs, &mut r);
+        } else {
+            assembly.residual(&xs, &mut sys, &mut r);
+        }
         info.assemble_seconds += t0.elapsed().as_secs_f64();
         let t1 = Instant::now();
         if refactor {
@@ -289,8 +290,6 @@ pub fn solve_pose(
                 anderson = Anderson::new(params.anderson_depth);
             }
         }
-        scale_state(&x, scaling, pin, &mut xs);
-        residual(&ops.pattern, &sys.values, &xs, &sys.rhs, &mut r);
         solver.solve_in_place(&mut r);
         for (ri, xi) in r.iter_mut().zip(&xs) {
             *ri += xi;
@@ -299,13 +298,7 @@ pub fn solve_pose(
         since_factor += 1;
         unscale(&sys, &r, &mut y);
         if it == 1 && from_rest && wall_rate == 0.0 {
-            rescale_stress_driven(
-                ops,
-                params,
-                &mut y,
-                params.viscosity(first_rate),
-                &mut lagged,
-            );
+            rescale_stress_driven(ops, params, &mut y, params.viscosity(first_rate));
         }
         if let Some(c) = first_bad_cell(&y) {
             let xc = links.centroid[c];
@@ -357,6 +350,12 @@ pub fn solve_pose(
             });
         }
         if change < params.tolerance {
+            if !refactor {
+                // The polish and the fluxes take the matrix of this iteration.
+                let t = Instant::now();
+                assembly.matrix(&mut sys);
+                info.assemble_seconds += t.elapsed().as_secs_f64();
+            }
             converged = true;
             break;
         }

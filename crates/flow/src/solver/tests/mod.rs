@@ -1,5 +1,6 @@
 mod couette;
 mod factorisation;
+mod matrix_free;
 mod mixer;
 mod poiseuille;
 mod threads;
