@@ -197,6 +197,9 @@ struct LinkTerms {
 #[derive(Debug, Clone, Default)]
 pub struct GatherStencil {
     entries: Vec<GatherLink>,
+    /// The other side's `ws` of each entry, m: the row entries of the link's off-diagonal
+    /// block, which only the matrix-free residual reads (kept apart so the others read no more).
+    ws_other: Vec<Point>,
 }
 
 /// One link as seen from one of its cells.
@@ -210,8 +213,6 @@ struct GatherLink {
     sign: f64,
     /// `sign w s`, with `w` this side's interpolation weight, m.
     ws: Point,
-    /// The other side's `ws`, m.
-    ws_other: Point,
     /// The link's `alpha`.
     alpha: f64,
 }
@@ -230,6 +231,7 @@ impl GatherStencil {
     /// The stencil of `links` in `pattern`.
     pub fn new(links: &Links, pattern: &BlockPattern) -> Self {
         let mut entries = Vec::with_capacity(links.link_ids.len());
+        let mut ws_other = Vec::with_capacity(links.link_ids.len());
         for c in 0..links.n_cells() {
             for &l in links.links_of(c) {
                 let link = &links.links[l];
@@ -241,12 +243,12 @@ impl GatherStencil {
                     k_other,
                     sign,
                     ws: side_ws(link, owner),
-                    ws_other: side_ws(link, !owner),
                     alpha: link.alpha,
                 });
+                ws_other.push(side_ws(link, !owner));
             }
         }
-        GatherStencil { entries }
+        GatherStencil { entries, ws_other }
     }
 }
 
@@ -385,9 +387,12 @@ impl CellGather<'_> {
         // Owner side: column of p, rows of p and n; neighbour side mirrored with the other
         // interpolation weight and the opposite sign (both folded into `ws` and `sign`).
         let range = links.link_offsets[c]..links.link_offsets[c + 1];
-        for g in &stencil.entries[range] {
+        for (g, &wo) in stencil.entries[range.clone()]
+            .iter()
+            .zip(&stencil.ws_other[range])
+        {
             let t = &self.terms[g.l];
-            let (k_other, sign, ws, wo) = (g.k_other, g.sign, g.ws, g.ws_other);
+            let (k_other, sign, ws) = (g.k_other, g.sign, g.ws);
             for i in 0..2 {
                 diag(sink, i, i, t.a);
                 off(sink, k_other, i, i, -t.a, -t.a);
