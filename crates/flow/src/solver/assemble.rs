@@ -255,8 +255,8 @@ impl GatherStencil {
 /// The assembled system and what is needed to recover the face fluxes after the solve.
 #[derive(Debug, Clone, Default)]
 pub struct System {
-    /// Matrix values in the pattern's order, of the last [`assemble`] ([`assemble_residual`]
-    /// leaves them as they are).
+    /// Matrix values in the pattern's order, of the last [`Assembly::matrix`]
+    /// ([`Assembly::residual`] leaves them as they are).
     pub values: Vec<f64>,
     /// Right-hand side (scaled); the solve overwrites it with the scaled solution.
     pub rhs: Vec<f64>,

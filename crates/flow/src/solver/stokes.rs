@@ -32,7 +32,7 @@ pub struct SolveInfo {
     pub interface_imbalance: Vec<f64>,
     /// Net outflow through each patch, m^2/s.
     pub patch_flux: Vec<f64>,
-    /// Wall-clock time in assembly and gradients, s.
+    /// Wall-clock time in assembly, gradients and residuals `b - K x`, s.
     pub assemble_seconds: f64,
     /// Wall-clock time in factorisation and solves, s.
     pub linear_seconds: f64,
@@ -178,7 +178,9 @@ fn scale_state(state: &State, scaling: Scaling, pin: Option<usize>, out: &mut [f
 ///
 /// Each iteration lags the viscosity and the deferred terms at the iterate `x`, assembles
 /// `A(x) y = b(x)`, and takes the defect-correction step `y = x + M^-1 (b - A x)` with the
-/// solver's current LU factors `M`; Anderson acceleration mixes the iterates. With fresh factors
+/// solver's current LU factors `M`; Anderson acceleration mixes the iterates. Only the
+/// iterations that refactorise (and the converged one) store `A(x)`: the others take the
+/// residual matrix-free ([`Assembly::residual`], the same bits). With fresh factors
 /// (`M = A(x)`) the step is a plain Picard step. The factors are renewed when the relative change
 /// fails to shrink by `params.refactor_ratio` per iteration, or earlier when the measured
 /// factorisation and iteration times say fresh factors save time (`refactor_pays`); a warm start
