@@ -285,9 +285,13 @@ impl SupernodalSolve {
             }
         }
         let sched = &self.schedule;
+        // The accumulators are zero between solves: only the top rows are ever written, and
+        // they are zeroed again once added (zeroing all of them cost a 2 MB `memset` each).
         for a in scratch.acc.iter_mut() {
-            a.clear();
-            a.resize(n, 0.0);
+            if a.len() != n {
+                a.clear();
+                a.resize(n, 0.0);
+            }
         }
         // Forward and diagonal: the two bins, then the top.
         {
@@ -307,10 +311,14 @@ impl SupernodalSolve {
             };
             rayon::join(|| run(0, acc0, tmp0), || run(1, acc1, tmp1));
         }
+        let [acc0, acc1] = &mut scratch.acc;
         for &c in &sched.top_columns {
             let c = c as usize;
-            x[c] += scratch.acc[0][c] + scratch.acc[1][c];
+            x[c] += acc0[c] + acc1[c];
+            acc0[c] = 0.0;
+            acc1[c] = 0.0;
         }
+        debug_assert!(acc0.iter().chain(acc1.iter()).all(|&v| v == 0.0));
         {
             let shared = SharedSlice::new(x);
             for &s in &sched.top {

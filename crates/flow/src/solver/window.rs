@@ -20,6 +20,11 @@ use crate::mesh::{Mesh, Pose, SlidingInterface};
 /// Half-width of the window in rotor-face widths of each interface.
 const WINDOW_FACES: f64 = 2.0;
 
+/// Part of the window's width, in half-widths, kept behind a rotor that left the window through
+/// one end and is re-centred just beyond it: a sweep goes on the way it went, so the rest of the
+/// window lies ahead and lasts 1.8 half-widths of travel instead of one.
+const TRAIL: f64 = 0.2;
+
 /// The window's cell pairs and the rotor angles it covers.
 #[derive(Debug, Clone, Default)]
 pub struct PatternWindow {
@@ -63,15 +68,24 @@ impl PatternWindow {
             })
     }
 
-    /// Centres the window on `pose`.
+    /// Centres the window on `pose`; where a rotor has just left the window through one end
+    /// (by less than a half-width), most of the new window lies ahead of it (see [`TRAIL`]).
     fn centre(&mut self, mesh: &Mesh, pose: &Pose) {
+        let previous = std::mem::take(&mut self.range);
         self.pairs.clear();
-        self.range.clear();
         self.pattern = None;
-        for itf in &mesh.interfaces {
+        for (i, itf) in mesh.interfaces.iter().enumerate() {
             let a = pose.zone_angles[itf.rotor_zone];
             let half = WINDOW_FACES * TAU / itf.rotor_intervals.len().max(1) as f64;
-            let (low, high) = (a - half, a + half);
+            let (low, high) = match previous.get(i) {
+                Some(&[_, hi]) if a > hi && a - hi < half => {
+                    (a - TRAIL * half, a + (2.0 - TRAIL) * half)
+                }
+                Some(&[lo, _]) if a < lo && lo - a < half => {
+                    (a - (2.0 - TRAIL) * half, a + TRAIL * half)
+                }
+                _ => (a - half, a + half),
+            };
             pairs_in(mesh, itf, low, high, &mut self.pairs);
             self.range.push([low, high]);
         }
@@ -141,5 +155,39 @@ mod tests {
         let pose = mesh.pose(&angles);
         let moved = window.operators(&mesh, &pose);
         assert!(!first.unwrap().same_structure(&moved.pattern));
+    }
+
+    /// A sweep re-centres the window ahead of the rotor, either way it turns: 60 steps of 0.23
+    /// face widths (13.8 widths) take 5 windows (2 widths, then 3.6 each), where centring on
+    /// the rotor would take 7; every pose's couplings stay in the pattern.
+    #[test]
+    fn a_sweep_re_centres_the_window_ahead() {
+        let mesh = CouetteGeometry::default().mesh().unwrap();
+        let rotor = mesh.interfaces[0].rotor_zone;
+        let width = TAU / mesh.interfaces[0].rotor_intervals.len() as f64;
+        for direction in [1.0, -1.0] {
+            let mut window = PatternWindow::default();
+            let mut angles = vec![0.0; mesh.zones.len()];
+            let mut windows = 0;
+            let mut last: Option<BlockPattern> = None;
+            for k in 0..60 {
+                angles[rotor] = direction * 0.23 * width * k as f64;
+                let ops = window.operators(&mesh, &mesh.pose(&angles));
+                let exact = BlockPattern::new(&ops.links);
+                for c in 0..ops.links.n_cells() {
+                    for r in exact.blocks_of(c) {
+                        assert!(ops.pattern.blocks_of(c).binary_search(r).is_ok());
+                    }
+                }
+                if !last
+                    .as_ref()
+                    .is_some_and(|p| p.same_structure(&ops.pattern))
+                {
+                    windows += 1;
+                }
+                last = Some(ops.pattern);
+            }
+            assert_eq!(windows, 5, "direction {direction}");
+        }
     }
 }
