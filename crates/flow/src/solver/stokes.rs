@@ -426,10 +426,11 @@ pub fn solve_pose(
 }
 
 /// Contraction rates a factor is measured over before it may be replaced. Fresh factors restart
-/// the Anderson history, whose first steps contract erratically (ratios above 1 are common);
-/// judged on two rates, the rule refactorised again within three iterations, up to four times
-/// in a row near convergence at n = 0.2 and 181k cells (docs/flow-performance.md).
-const RATES_BEFORE_JUDGING: usize = 4;
+/// the Anderson history, whose first steps contract erratically, and near convergence at
+/// n = 0.2 the rule can refactorise every three iterations; waiting for four rates saved about a
+/// factorisation per position in sweeps 1 ms apart, but made the built-in quick preset's n = 0.2
+/// sweep (positions 3.6 degrees apart) stall at its 39th position (docs/flow-performance.md).
+const RATES_BEFORE_JUDGING: usize = 2;
 
 /// Whether renewing the factors now saves time. With `rho` the recent contraction per iteration
 /// (geometric mean of the last three), the remaining iterations are `ln(tol / change) / ln(rho)`;
