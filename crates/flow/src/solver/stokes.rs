@@ -182,8 +182,8 @@ fn scale_state(state: &State, scaling: Scaling, pin: Option<usize>, out: &mut [f
 /// iterations that refactorise (and the converged one) store `A(x)`: the others take the
 /// residual matrix-free ([`Assembly::residual`], the same bits). With fresh factors
 /// (`M = A(x)`) the step is a plain Picard step. The factors are renewed when the relative change
-/// fails to shrink by `params.refactor_ratio` per iteration, or earlier when the measured
-/// factorisation and iteration times say fresh factors save time (`refactor_pays`); a warm start
+/// fails to shrink by `params.refactor_ratio` per iteration, or earlier when the cost model in
+/// iterations says fresh factors save time (`refactor_pays`); a warm start
 /// (the previous rotor position or time step) needs about one factorisation or none. On
 /// convergence a pressure projection makes the continuity rows of the last linear system hold to
 /// round-off (see [`projection`](super::projection)), so the returned fluxes conserve mass

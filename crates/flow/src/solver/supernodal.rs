@@ -5,9 +5,9 @@
 //! forward and once backward, and does two flops per entry read; per supernode it also
 //! gathers and scatters the right-hand side's rows below the diagonal block, and those
 //! indexed accesses, not the reading of the factor, bound it (an `f16` copy of the factor,
-//! half the bytes, was slower; docs/flow-performance.md). faer's generic solve spends most of its time elsewhere, in the per-supernode calls
-//! of its dense kernels (tens of thousands of supernodes of a few columns each), and runs on one
-//! thread. This solve reads faer's factor values as they are (same layout, no copy) with
+//! half the bytes, was slower; docs/flow-performance.md). faer's generic solve spends most of
+//! its time elsewhere, in the per-supernode calls of its dense kernels (tens of thousands of
+//! supernodes of a few columns each), and runs on one thread. This solve reads faer's factor values as they are (same layout, no copy) with
 //! plain loops over each supernode's columns, `u32` row indices, and the diagonal scaling
 //! fused into the forward pass.
 //!
