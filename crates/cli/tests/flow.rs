@@ -229,6 +229,8 @@ fn bad_flow_input_exits_2_naming_the_field() {
         ("dt = -1.0", "flow.dt"),
         ("shear_rate_max = 1e-3", "flow.shear_rate_max"),
         ("mode = \"transient\"\nsteps = 1", "flow.steps"),
+        ("mode = \"transient\"\nsteps = 4\nlanes = 2", "flow.lanes"),
+        ("lanes = 5000", "flow.lanes"),
         ("bogus = 1", "bogus"),
     ];
     for (extra, needle) in cases {
@@ -408,4 +410,55 @@ fn flow_shards_assemble_into_the_serial_file() {
     let out = dispmix(&["flow", "case.toml", "--out", "t.h5", "--shard", "0/2"], d);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("quasi-steady"));
+}
+
+/// The mixer's quasi-steady positions solved in three lanes at once (each block warm-started
+/// along itself, its first position from rest) give the one-lane file to the Picard tolerance
+/// (1e-12: the viscosity of the near-stagnant cells, `k gdot^(n - 1)` at tiny `gdot`, amplifies
+/// the velocity's last digits);
+/// a three-lane run killed after some positions and resumed continues each block where it
+/// stopped and gives the same file. Release only (the mixer's factorisation is slow
+/// unoptimised).
+#[test]
+#[cfg_attr(debug_assertions, ignore)]
+fn mixer_lanes_give_the_one_lane_file() {
+    let toml = |lanes: usize| {
+        format!(
+            "[flow]\ngeometry = \"mixer\"\npower_law_index = 0.4\nsteps = 7\ndt = 0.01\n\
+             tolerance = 1e-12\nlanes = {lanes}\n[flow.mixer]\nresolution = 0.3\n"
+        )
+    };
+    let one = Case::from_toml(&toml(1), "test").unwrap();
+    let three = Case::from_toml(&toml(3), "test").unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let serial = dir.path().join("serial.h5");
+    run_case(&one, &serial, false, None).unwrap();
+    let lanes = dir.path().join("lanes.h5");
+    run_case(&three, &lanes, false, None).unwrap();
+    assert_files_agree(&serial, &lanes, 7, "three lanes");
+    // The tracking nodes come from the first position whichever lane finishes first: the same
+    // bits.
+    let zones = |p: &Path| {
+        let f = FlowFile::open(p).unwrap();
+        f.tracking_zones()
+            .iter()
+            .map(|z| z.nodes.clone())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(zones(&serial), zones(&lanes));
+    // The positions do differ (the rotors turn 1.8 degrees between them), so the lanes'
+    // blocks are not copies of one flow.
+    let f = FlowFile::open(&serial).unwrap();
+    let (u0, u6) = (f.cell_field(0, "u").unwrap(), f.cell_field(6, "u").unwrap());
+    let scale = u0.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let change = u0
+        .iter()
+        .zip(&u6)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    assert!(change > 1e-3 * scale, "{change:e} of {scale:e}");
+    let killed = dir.path().join("killed.h5");
+    let err = run_case(&three, &killed, false, Some(4)).unwrap_err();
+    assert!(format!("{err:#}").contains("--resume"), "{err:#}");
+    assert_eq!(run_case(&three, &killed, true, None).unwrap(), 4);
+    assert_files_agree(&serial, &killed, 7, "three lanes, killed and resumed");
 }

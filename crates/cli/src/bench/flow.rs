@@ -11,6 +11,8 @@ use flow::solver::{FlowParams, QuasiSteadySolver, TransientSolver};
 use flow::NoProgress;
 
 use super::{Report, Row};
+use crate::case::Case;
+use crate::stages::flow::{run, RunOptions};
 
 /// The paper's time step, s.
 const DT: f64 = 1e-3;
@@ -93,10 +95,46 @@ pub(super) fn bench(quick: bool, full: bool) -> Result<Report> {
             error_in_tolerances: None,
             note: "target <= 1.8 s/step on 2 cores at ~180k cells (paper: 9.2 s on 4)".into(),
         });
+        rows.extend(lane_sweeps(r, cells, 2 * repeats + 2)?);
     }
     Ok(Report {
         stage: "flow".into(),
         machine: super::machine(),
         rows,
     })
+}
+
+/// A sweep of `positions` consecutive positions through the flow stage itself (files, parts,
+/// tracking nodes), as one block (`lanes = 1`) and as two blocks solved at once (`lanes = 2`,
+/// the default): wall seconds per position, the cold start of each block included.
+fn lane_sweeps(resolution: f64, cells: usize, positions: usize) -> Result<Vec<Row>> {
+    let dir = tempfile::tempdir()?;
+    let mut rows = Vec::new();
+    for lanes in [1, 2] {
+        let toml = format!(
+            "[flow]\npower_law_index = 0.2\nsteps = {positions}\nlanes = {lanes}\n\
+             [flow.mixer]\nresolution = {resolution}\n"
+        );
+        let case = Case::from_toml(&toml, "bench")?;
+        let out = dir.path().join(format!("lanes{lanes}.h5"));
+        let bar = indicatif::ProgressBar::hidden();
+        let t0 = Instant::now();
+        let done = run(&case, &out, RunOptions::default(), &NoProgress, &bar)?;
+        let seconds = t0.elapsed().as_secs_f64() / positions as f64;
+        rows.push(Row {
+            case: format!("mixer {cells} cells, n = 0.2"),
+            solver: format!("flow stage, lanes = {lanes}"),
+            seconds,
+            nfev: None,
+            nsteps: Some(positions),
+            error_in_tolerances: None,
+            note: format!(
+                "per position over a {positions}-position sweep with files, {lanes} cold \
+                 start(s) included (solve {:.1} s); a half turn ~ {:.0} s",
+                done.solve_seconds,
+                999.0 * seconds
+            ),
+        });
+    }
+    Ok(rows)
 }

@@ -44,6 +44,11 @@ pub struct FlowSection {
     pub tolerance: f64,
     /// Most Picard iterations per solve (default 200).
     pub max_iterations: usize,
+    /// Quasi-steady mode: the stored positions are split into this many contiguous blocks,
+    /// solved at the same time, each on its share of the threads (warm-started along its
+    /// block, the first position of each from rest); 0 = automatic: 2 in quasi-steady mode, 1
+    /// in transient mode, whose steps follow one another (default 0).
+    pub lanes: usize,
     /// `[flow.mixer]`.
     pub mixer: MixerSection,
     /// `[flow.couette]`.
@@ -68,6 +73,7 @@ impl Default for FlowSection {
             single_precision: false,
             tolerance: 1e-6,
             max_iterations: 200,
+            lanes: 0,
             mixer: MixerSection::default(),
             couette: CouetteSection::default(),
             channel: ChannelSection::default(),
@@ -223,6 +229,7 @@ store_every = {every}             # store every k-th step
 single_precision = {single}     # store cell fields as f32
 tolerance = {tol:e}          # Picard convergence (relative change)
 max_iterations = {maxit}          # Picard iterations per solve
+lanes = {lanes}                   # quasi-steady: blocks of positions solved at once (0 = automatic: 2)
 "#,
         mode = d.mode,
         n = d.power_law_index,
@@ -236,6 +243,7 @@ max_iterations = {maxit}          # Picard iterations per solve
         single = d.single_precision,
         tol = d.tolerance,
         maxit = d.max_iterations,
+        lanes = d.lanes,
     );
     let sub = match geometry {
         "couette" => format!(

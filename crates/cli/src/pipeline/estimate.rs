@@ -6,8 +6,10 @@
 //! - **flow**: two warm quasi-steady positions are timed on the quick mesh (~20k cells) and on
 //!   the ~90k one; the cost per position grows as `cells^e` with `e` fitted from the two (the
 //!   documented growth is ~1.17, see `docs/flow-performance.md`), extrapolated to the case's
-//!   mesh, times the stored positions, per power-law index, plus a cold first position (3 warm
-//!   ones, measured ratio at 20k cells).
+//!   mesh, times the stored positions, per power-law index, plus a cold first position per
+//!   lane (3 warm ones, measured ratio at 20k cells). With `flow.lanes` blocks solved at once,
+//!   the positions are timed on a lane's share of the threads and a task takes that share of
+//!   a node's 2 cores.
 //! - **track**: one steady tracking step of the case's tracers (every nodal fit prepared, as a
 //!   long run soon has them) is timed on the mixer's nodes at the case's resolution (synthetic
 //!   values), scaled linearly with the number of tracers, times the records (periods x
@@ -98,27 +100,38 @@ fn flow_cost(case: &Case, indices: &[f64]) -> Result<StageCost> {
             ..target.clone()
         })
     };
-    let (w1, c1, n1) = time_positions(&settings, &quick(1.0))?;
-    let (w2, _, n2) = time_positions(&settings, &quick(2.12))?;
+    // With lanes, each block of positions runs on its share of a node's threads: calibrate on
+    // that many.
+    let lanes = settings.lanes.max(1);
+    let threads = (rayon::current_num_threads() / lanes).max(1);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()?;
+    let (w1, c1, n1) = pool.install(|| time_positions(&settings, &quick(1.0)))?;
+    let (w2, _, n2) = pool.install(|| time_positions(&settings, &quick(2.12)))?;
     let exponent = ((w2 / w1).ln() / (n2 as f64 / n1 as f64).ln()).clamp(0.8, 2.0);
     let cells = flow_cells(&settings.geometry)?;
     let scale = (cells as f64 / n1 as f64).powf(exponent);
     let positions = settings.stored_steps().len();
-    // Blocks of positions are independent (`dispmix flow --shard`): one task per position, each
-    // block starting cold once (the difference is added to every task as a bound).
+    // Blocks of positions are independent (`dispmix flow --shard`, and the lanes within a
+    // run): one task per position, each lane's block starting cold once.
     let cold_extra = scale * (c1 - w1).max(0.0);
     let per_position = scale * w1;
     let mut tasks = vec![per_position; positions * indices.len()];
-    for t in tasks.iter_mut().step_by(positions.max(1)) {
+    for t in tasks
+        .iter_mut()
+        .step_by((positions / lanes.min(positions.max(1))).max(1))
+    {
         *t += cold_extra;
     }
     Ok(StageCost {
         stage: "flow".into(),
         tasks,
-        cores_per_task: 2,
+        cores_per_task: (2 / lanes).max(1),
         basis: format!(
-            "{positions} positions x {} n on {cells} cells; measured {:.2} s per warm position at \
-             {n1} cells, {:.2} s at {n2} (cells^{exponent:.2}), cold first {:.2} s",
+            "{positions} positions x {} n on {cells} cells in {lanes} lane(s) of {threads} \
+             thread(s); measured {:.2} s per warm position at {n1} cells, {:.2} s at {n2} \
+             (cells^{exponent:.2}), cold first {:.2} s",
             indices.len(),
             w1,
             w2,

@@ -10,6 +10,8 @@
 
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Condvar, Mutex};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
@@ -95,6 +97,8 @@ pub struct FlowSettings {
     pub store_every: usize,
     /// Cell fields as f32.
     pub single_precision: bool,
+    /// Blocks of stored positions solved at the same time (1 in transient mode).
+    pub lanes: usize,
 }
 
 fn bad(field: &str, message: impl std::fmt::Display) -> anyhow::Error {
@@ -315,6 +319,20 @@ impl FlowSettings {
                 format!("a transient run needs at least 2 levels, got {steps}"),
             ));
         }
+        count("lanes", s.lanes, 0, 4096)?;
+        let lanes = match (mode, s.lanes) {
+            (Mode::Transient, 0 | 1) => 1,
+            (Mode::Transient, l) => {
+                return Err(bad(
+                    "lanes",
+                    format!(
+                        "must be 0 or 1 in transient mode (its steps follow one another), got {l}"
+                    ),
+                ))
+            }
+            (Mode::QuasiSteady, 0) => 2,
+            (Mode::QuasiSteady, l) => l,
+        };
         let params = FlowParams {
             consistency: s.consistency,
             power_law_index: s.power_law_index,
@@ -336,6 +354,7 @@ impl FlowSettings {
             steps,
             store_every: s.store_every,
             single_precision: s.single_precision,
+            lanes,
         })
     }
 
@@ -610,11 +629,6 @@ fn part_path(parts: &Path, s: usize) -> PathBuf {
     parts.join(format!("step_{}.h5", step_name(s)))
 }
 
-/// Stored steps complete in `parts` (a contiguous run from 0).
-fn complete_parts(parts: &Path) -> usize {
-    complete_parts_from(parts, 0)
-}
-
 /// The end of the contiguous run of complete parts from stored step `from`.
 fn complete_parts_from(parts: &Path, from: usize) -> usize {
     let mut s = from;
@@ -623,6 +637,11 @@ fn complete_parts_from(parts: &Path, from: usize) -> usize {
     }
     s
 }
+
+/// The error a flow lane stops with when another lane has failed.
+#[derive(Debug, thiserror::Error)]
+#[error("stopped: another block of positions failed")]
+struct LaneStopped;
 
 /// Options of a run.
 #[derive(Clone, Copy, Debug, Default)]
@@ -702,13 +721,23 @@ pub fn run(
         ),
         None => (0, stored_total),
     };
-    let done = if options.shard.is_some() {
-        complete_parts_from(&parts, block_start).min(block_end)
-    } else if store::is_hdf5(&layout_path) {
-        complete_parts(&parts).min(stored_total)
-    } else {
-        0
-    };
+    // The block is solved in `lanes` contiguous sub-blocks at once; each continues after the
+    // contiguous run of complete parts from its start.
+    let have_parts = options.shard.is_some() || store::is_hdf5(&layout_path);
+    let lanes = settings.lanes.clamp(1, (block_end - block_start).max(1));
+    let lane_blocks: Vec<(usize, usize, usize)> = (0..lanes)
+        .map(|l| {
+            let start = block_start + l * (block_end - block_start) / lanes;
+            let end = block_start + (l + 1) * (block_end - block_start) / lanes;
+            let done = if have_parts {
+                complete_parts_from(&parts, start).min(end)
+            } else {
+                start
+            };
+            (start, done, end)
+        })
+        .collect();
+    let done: usize = lane_blocks.iter().map(|&(s, d, _)| d - s).sum();
     let mesh = settings
         .geometry
         .mesh()
@@ -722,58 +751,129 @@ pub fn run(
         None
     };
     bar.set_length(stored_total as u64);
-    bar.set_position(done as u64);
+    bar.set_position((block_start + done) as u64);
     bar.reset_eta();
     let started = Instant::now();
-    let mut map: Option<TrackingMap> = None;
-    let mut written = done;
-    let result = solve(
-        &settings,
-        mesh.clone(),
-        ResumeFrom {
-            stored_done: done,
-            restart,
-            stored_end: Some(block_end),
-        },
-        progress,
-        |s| {
-            if options.stop_after.is_some_and(|n| written >= n) {
-                anyhow::bail!("stopped after {written} stored steps (as asked)");
-            }
-            if map.is_none() {
-                let m = TrackingMap::new(&mesh, s.solution)?;
-                if !store::is_hdf5(&layout_path) {
-                    // Shards may write it at the same time: each through its own temporary,
-                    // renamed over the same (identical) file.
-                    let own = parts.join(format!("layout.{}.h5", std::process::id()));
-                    store::write_atomically(&own, "flow-layout", "", |f| {
-                        write_mesh(f, &stored_mesh, m.zones())
-                    })?;
-                    std::fs::rename(&own, &layout_path).with_context(|| {
-                        format!("cannot move {} to {}", own.display(), layout_path.display())
-                    })?;
+    // The layout's node positions are the solver's, turned back into each zone's frame: their
+    // last bits depend on the angle they were turned from. They come from the first position
+    // of the first block with work, whichever lane finishes first; the other lanes wait for it.
+    let layout_exists = store::is_hdf5(&layout_path);
+    let first_stored = lane_blocks
+        .iter()
+        .find(|&&(_, d, e)| d < e)
+        .map_or(block_start, |&(_, d, _)| d);
+    let map: Mutex<Option<Arc<TrackingMap>>> = Mutex::new(None);
+    let map_ready = Condvar::new();
+    // Parts are written one at a time (the HDF5 library is serialised anyway), so a stop after
+    // `n` stored steps leaves exactly `n`, whichever lanes wrote them.
+    let written = Mutex::new(done);
+    let failed = AtomicBool::new(false);
+    let sink = |s: SolvedStep| -> Result<()> {
+        let m = {
+            let mut slot = map.lock().unwrap_or_else(|e| e.into_inner());
+            loop {
+                if let Some(m) = slot.as_ref() {
+                    break m.clone();
                 }
-                map = Some(m);
-            }
-            let m = map.as_ref().expect("built above");
-            let rec = StepRecord::from_solution(s.step, s.time, &mesh, m, s.solution)?;
-            store::write_atomically(&part_path(&parts, s.stored), "flow-part", "", |f| {
-                write_step(f, "step", &rec, &stored_mesh, false)?;
-                if let Some((cur, prev)) = s.restart {
-                    write_restart(f, cur, prev)?;
+                if failed.load(Ordering::SeqCst) {
+                    return Err(LaneStopped.into());
                 }
-                Ok(())
-            })?;
-            written = s.stored + 1;
-            bar.set_position(written as u64);
+                if layout_exists || s.stored == first_stored {
+                    let m = TrackingMap::new(&mesh, s.solution)?;
+                    if !layout_exists {
+                        // Shards may write it at the same time: each through its own
+                        // temporary, renamed over the same (identical) file.
+                        let own = parts.join(format!("layout.{}.h5", std::process::id()));
+                        store::write_atomically(&own, "flow-layout", "", |f| {
+                            write_mesh(f, &stored_mesh, m.zones())
+                        })?;
+                        std::fs::rename(&own, &layout_path).with_context(|| {
+                            format!("cannot move {} to {}", own.display(), layout_path.display())
+                        })?;
+                    }
+                    let m = Arc::new(m);
+                    *slot = Some(m.clone());
+                    map_ready.notify_all();
+                    break m;
+                }
+                slot = map_ready.wait(slot).unwrap_or_else(|e| e.into_inner());
+            }
+        };
+        let mut count = written.lock().unwrap_or_else(|e| e.into_inner());
+        if failed.load(Ordering::SeqCst) {
+            return Err(LaneStopped.into());
+        }
+        if options.stop_after.is_some_and(|n| *count >= n) {
+            anyhow::bail!("stopped after {} stored steps (as asked)", *count);
+        }
+        let rec = StepRecord::from_solution(s.step, s.time, &mesh, &m, s.solution)?;
+        store::write_atomically(&part_path(&parts, s.stored), "flow-part", "", |f| {
+            write_step(f, "step", &rec, &stored_mesh, false)?;
+            if let Some((cur, prev)) = s.restart {
+                write_restart(f, cur, prev)?;
+            }
             Ok(())
-        },
-    );
+        })?;
+        *count += 1;
+        bar.set_position((block_start + *count) as u64);
+        Ok(())
+    };
+    let solve_lane = |&(_, done, end): &(usize, usize, usize)| -> Result<()> {
+        let from = ResumeFrom {
+            stored_done: done,
+            restart: restart.clone(),
+            stored_end: Some(end),
+        };
+        let r = if done < end {
+            solve(&settings, mesh.clone(), from, progress, &sink)
+        } else {
+            Ok(())
+        };
+        if r.is_err() {
+            failed.store(true, Ordering::SeqCst);
+            // Wake the lanes waiting for a layout this lane will not make.
+            let _slot = map.lock().unwrap_or_else(|e| e.into_inner());
+            map_ready.notify_all();
+        }
+        r
+    };
+    let result = if lanes == 1 {
+        solve_lane(&lane_blocks[0])
+    } else {
+        // Each lane gets its share of the threads (the solve's bits do not depend on them).
+        let threads = (rayon::current_num_threads() / lanes).max(1);
+        let results: Vec<Result<()>> = std::thread::scope(|scope| {
+            let handles: Vec<_> = lane_blocks
+                .iter()
+                .map(|block| {
+                    scope.spawn(|| {
+                        rayon::ThreadPoolBuilder::new()
+                            .num_threads(threads)
+                            .build()
+                            .context("cannot start a flow lane's threads")?
+                            .install(|| solve_lane(block))
+                    })
+                })
+                .collect();
+            handles
+                .into_iter()
+                .map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+                .collect()
+        });
+        // The first lane's own failure, not the stops it caused in the others.
+        let mut errors = results.into_iter().filter_map(Result::err);
+        let all: Vec<anyhow::Error> = errors.by_ref().collect();
+        match all.iter().position(|e| !e.is::<LaneStopped>()) {
+            Some(i) => Err(all.into_iter().nth(i).expect("found above")),
+            None => all.into_iter().next().map_or(Ok(()), Err),
+        }
+    };
     let solve_seconds = started.elapsed().as_secs_f64();
+    let written = *written.lock().unwrap_or_else(|e| e.into_inner());
     result.with_context(|| {
         format!(
             "{} of {stored_total} stored steps are kept in {} (rerun with --resume to continue)",
-            written,
+            block_start + written,
             parts.display()
         )
     })?;
@@ -781,7 +881,7 @@ pub fn run(
         return Ok(FlowOutcome {
             cached: false,
             stored: block_end - block_start,
-            resumed: done - block_start,
+            resumed: done,
             cells,
             mean_lambda: f64::NAN,
             max_stress: f64::NAN,
