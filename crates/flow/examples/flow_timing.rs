@@ -13,7 +13,8 @@
 //! last columns are the mean mixing index, the maximum stress and a checksum of the bits of the
 //! last warm state: equal checksums mean two builds gave bit-identical answers.
 //!
-//! Environment: `VERBOSE=1` prints every iteration's relative change; `ANDERSON`, `RR` and
+//! Environment: `DT` sets the spacing of the warm positions (s, default 1e-3; the built-in
+//! quick preset's sweep uses 0.02, 3.6 degrees); `VERBOSE=1` prints every iteration's relative change; `ANDERSON`, `RR` and
 //! `FACTOR_COST` override `anderson_depth`, `refactor_ratio` and `factor_cost`; `LU=1` factorises with the exact LU instead
 //! of the single-precision symmetric `LDL^T`, `DOUBLE=1` with the double-precision `LDL^T`.
 
@@ -149,6 +150,10 @@ fn main() {
         vec![1.0, 1.5, 2.12, 3.0]
     };
     let steps = env_count("STEPS", 5);
+    let dt: f64 = std::env::var("DT")
+        .ok()
+        .map(|v| v.parse().expect("a spacing in s"))
+        .unwrap_or(1e-3);
     let transient_steps = env_count("TRANSIENT", 3);
     println!(
         "threads {}, n = {n}, tolerance {tolerance:.0e}, {steps} warm and {transient_steps} transient steps",
@@ -202,7 +207,7 @@ fn main() {
         for k in 1..=steps {
             let (s, w, c) = timed(|| {
                 solver
-                    .solve_at_time(k as f64 * 1e-3, progress)
+                    .solve_at_time(k as f64 * dt, progress)
                     .expect("warm solve")
             });
             warm.add(&s, w, c);
@@ -214,7 +219,7 @@ fn main() {
             let params = solver.params().clone();
             let mut transient = TransientSolver::new(mesh, params, 1e-3, Some(last.state()))
                 .expect("transient")
-                .starting_at(steps as f64 * 1e-3)
+                .starting_at(steps as f64 * dt)
                 .with_factors_of(solver);
             for _ in 0..transient_steps {
                 let (s, w, c) = timed(|| transient.step(progress).expect("transient step"));

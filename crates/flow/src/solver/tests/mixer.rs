@@ -110,3 +110,42 @@ fn half_a_turn_gives_the_same_flow() {
     let t = |s: &Solution| s.patch_torque[0];
     assert!((t(&a) - t(&b)).abs() < 1e-4 * t(&a).abs());
 }
+
+/// The built-in quick preset's sweep: the ~20k-cell mesh, positions 3.6 degrees apart (50 per
+/// half-turn, each warm-started from the ones before, with the factors they left). Every
+/// position converges within the default 200 iterations with mass at round-off, for each of
+/// the paper's indices. In session 5 a refactorisation rule that judged factors after four
+/// contraction rates instead of two made this sweep stall at its 39th position in the main job
+/// (not reproduced with the solver of session 6, which converges with either rule): a change
+/// to the refactorisation rule or the warm start must pass this sweep, not only the fine ones.
+#[test]
+#[cfg_attr(debug_assertions, ignore = "heavy: run with --release")]
+fn the_quick_presets_coarse_sweep_converges_at_every_position() {
+    let mesh = MixerGeometry::default().mesh().unwrap();
+    for n in [0.2, 0.4, 0.8] {
+        let params = FlowParams {
+            power_law_index: n,
+            ..Default::default()
+        };
+        let mut solver = QuasiSteadySolver::new(mesh.clone(), params).unwrap();
+        let (mut iterations, mut factorisations, mut most) = (0, 0, 0);
+        for k in 0..50 {
+            let sol = solver
+                .solve_at_time(0.02 * k as f64, &NoProgress)
+                .unwrap_or_else(|e| panic!("n = {n}, position {k}: {e}"));
+            assert!(
+                sol.info.mass_imbalance < 1e-12,
+                "n = {n}, position {k}: mass imbalance {:e}",
+                sol.info.mass_imbalance
+            );
+            iterations += sol.info.iterations;
+            factorisations += sol.info.numeric_factorisations;
+            most = most.max(sol.info.iterations);
+        }
+        println!(
+            "n = {n}: {:.1} iterations and {:.1} factorisations per position, at most {most}",
+            iterations as f64 / 50.0,
+            factorisations as f64 / 50.0
+        );
+    }
+}
