@@ -462,3 +462,56 @@ fn mixer_lanes_give_the_one_lane_file() {
     assert_eq!(run_case(&three, &killed, true, None).unwrap(), 4);
     assert_files_agree(&serial, &killed, 7, "three lanes, killed and resumed");
 }
+
+/// The positions a quarter turn after stored ones start from their mirror images
+/// (`flow.mirror`, the default): on a coarse mixer with positions 9 degrees apart (a quarter
+/// turn is 10 of them) the file agrees with the one solved without the mirror to the Picard
+/// tolerance, the mirrored positions take a fraction of the iterations, and a run killed in the
+/// mirrored phase and resumed gives the same file. Release only.
+#[test]
+#[cfg_attr(debug_assertions, ignore)]
+fn mirrored_positions_give_the_file_solved_without_them() {
+    let toml = |mirror: bool, lanes: usize| {
+        format!(
+            "[flow]\ngeometry = \"mixer\"\npower_law_index = 0.4\nsteps = 14\ndt = 0.05\n\
+             tolerance = 1e-12\nmirror = {mirror}\nlanes = {lanes}\n\
+             [flow.mixer]\nresolution = 0.5\n"
+        )
+    };
+    let with = Case::from_toml(&toml(true, 1), "test").unwrap();
+    let without = Case::from_toml(&toml(false, 1), "test").unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let plain = dir.path().join("plain.h5");
+    run_case(&without, &plain, false, None).unwrap();
+    let mirrored = dir.path().join("mirrored.h5");
+    run_case(&with, &mirrored, false, None).unwrap();
+    assert_files_agree(&plain, &mirrored, 14, "mirrored");
+    let iterations = |p: &Path| {
+        let f = FlowFile::open(p).unwrap();
+        (0..14)
+            .map(|i| f.step(i).unwrap().iterations)
+            .collect::<Vec<_>>()
+    };
+    let (a, b) = (iterations(&plain), iterations(&mirrored));
+    println!("iterations without the mirror {a:?}, with {b:?}");
+    assert_eq!(a[..10], b[..10], "the first quarter turn is solved alike");
+    let (sa, sb): (usize, usize) = (a[10..].iter().sum(), b[10..].iter().sum());
+    assert!(
+        2 * sb < sa,
+        "mirrored positions took {sb} iterations, solved ones {sa}"
+    );
+    // Two lanes in each phase.
+    let two = dir.path().join("two.h5");
+    run_case(
+        &Case::from_toml(&toml(true, 2), "test").unwrap(),
+        &two,
+        false,
+        None,
+    )
+    .unwrap();
+    assert_files_agree(&plain, &two, 14, "mirrored, two lanes");
+    let killed = dir.path().join("killed.h5");
+    assert!(run_case(&with, &killed, false, Some(12)).is_err());
+    assert_eq!(run_case(&with, &killed, true, None).unwrap(), 12);
+    assert_files_agree(&plain, &killed, 14, "mirrored, killed and resumed");
+}

@@ -49,6 +49,11 @@ pub struct FlowSection {
     /// block, the first position of each from rest); 0 = automatic: 2 in quasi-steady mode, 1
     /// in transient mode, whose steps follow one another (default 0).
     pub lanes: usize,
+    /// Quasi-steady mode: a position a quarter turn after a stored one starts from that one's
+    /// mirror image, which the default mixer's symmetry makes the flow there to the tolerance
+    /// (so it converges in a few iterations); used when the mesh has the symmetry and the
+    /// quarter turn is a whole number of stored steps, not in `--shard` runs (default true).
+    pub mirror: bool,
     /// `[flow.mixer]`.
     pub mixer: MixerSection,
     /// `[flow.couette]`.
@@ -74,6 +79,7 @@ impl Default for FlowSection {
             tolerance: 1e-6,
             max_iterations: 200,
             lanes: 0,
+            mirror: true,
             mixer: MixerSection::default(),
             couette: CouetteSection::default(),
             channel: ChannelSection::default(),
@@ -230,6 +236,7 @@ single_precision = {single}     # store cell fields as f32
 tolerance = {tol:e}          # Picard convergence (relative change)
 max_iterations = {maxit}          # Picard iterations per solve
 lanes = {lanes}                   # quasi-steady: blocks of positions solved at once (0 = automatic: 2)
+mirror = {mirror}                # quasi-steady: start a quarter turn later from the mirror image
 "#,
         mode = d.mode,
         n = d.power_law_index,
@@ -244,6 +251,7 @@ lanes = {lanes}                   # quasi-steady: blocks of positions solved at 
         tol = d.tolerance,
         maxit = d.max_iterations,
         lanes = d.lanes,
+        mirror = d.mirror,
     );
     let sub = match geometry {
         "couette" => format!(

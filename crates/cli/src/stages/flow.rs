@@ -17,7 +17,9 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use flow::geometry::{ChannelGeometry, CouetteGeometry, MixerGeometry, RotorProfile};
 use flow::mesh::Mesh;
-use flow::solver::{FlowParams, QuasiSteadySolver, Solution, State, TransientSolver};
+use flow::solver::{
+    FlowParams, QuarterTurnMirror, QuasiSteadySolver, Solution, State, TransientSolver,
+};
 use flow::{FlowError, Progress};
 
 use crate::cache::Fingerprint;
@@ -99,6 +101,8 @@ pub struct FlowSettings {
     pub single_precision: bool,
     /// Blocks of stored positions solved at the same time (1 in transient mode).
     pub lanes: usize,
+    /// Start the positions a quarter turn after stored ones from their mirror images.
+    pub mirror: bool,
 }
 
 fn bad(field: &str, message: impl std::fmt::Display) -> anyhow::Error {
@@ -355,7 +359,25 @@ impl FlowSettings {
             store_every: s.store_every,
             single_precision: s.single_precision,
             lanes,
+            mirror: s.mirror,
         })
+    }
+
+    /// The quarter-turn mirror map of `mesh` and the quarter turn in stored steps, when the
+    /// positions can start from mirror images: quasi-steady mode, `mirror` on, the mesh
+    /// symmetric ([`QuarterTurnMirror::new`]) and the quarter turn a whole number of stored
+    /// steps.
+    pub fn mirror_steps(&self, mesh: &Mesh) -> Option<(QuarterTurnMirror, usize)> {
+        if !self.mirror || self.mode != Mode::QuasiSteady {
+            return None;
+        }
+        let m = QuarterTurnMirror::new(mesh)?;
+        let q = m.quarter / (self.dt * self.store_every as f64);
+        let whole = q.round();
+        if whole < 1.0 || (q - whole).abs() > 1e-9 * q {
+            return None;
+        }
+        Some((m, whole as usize))
     }
 
     /// The solver steps that are stored, in order.
@@ -444,6 +466,22 @@ pub fn solve(
     mesh: Mesh,
     from: ResumeFrom,
     progress: &dyn Progress,
+    sink: impl FnMut(SolvedStep) -> Result<()>,
+) -> Result<()> {
+    solve_guessed(settings, mesh, from, progress, &|_| Ok(None), sink)
+}
+
+/// A guess for a stored quasi-steady position (by index), or `None` for the solver's own.
+pub type Guess<'a> = dyn Fn(usize) -> Result<Option<State>> + Sync + 'a;
+
+/// As [`solve`], a quasi-steady position starting from `guess` where it gives one (a mirror
+/// image, see [`FlowSettings::mirror_steps`]).
+pub fn solve_guessed(
+    settings: &FlowSettings,
+    mesh: Mesh,
+    from: ResumeFrom,
+    progress: &dyn Progress,
+    guess: &Guess,
     mut sink: impl FnMut(SolvedStep) -> Result<()>,
 ) -> Result<()> {
     let stored = settings.stored_steps();
@@ -453,11 +491,42 @@ pub fn solve(
             let mut solver = QuasiSteadySolver::new(mesh, settings.params.clone())
                 .map_err(|e| InputError::new(format!("flow: {e}")))?;
             let end = from.stored_end.unwrap_or(stored.len()).min(stored.len());
+            // Iterations of the last guessed solve with fresh factors; whether the factors of
+            // the position before still serve a guessed one.
+            let mut fresh_iterations: Option<usize> = None;
+            let mut keep_factors = true;
             for (s, &k) in stored.iter().enumerate().take(end).skip(from.stored_done) {
                 let t = k as f64 * dt;
-                let sol = solver
-                    .solve_at_time(t, progress)
-                    .map_err(|e| solve_error(e, k, t))?;
+                let sol = match guess(s)? {
+                    Some(g) => {
+                        // The factors of an unguessed position belong to another region of
+                        // the turn. Those of the guessed position before serve in a fine
+                        // sweep (181k cells, 1 ms apart: 4-5 iterations, as with fresh ones)
+                        // but not in a coarse one (20k cells, 3.6 degrees: 15-28 against
+                        // 3-8): once they cost more than a factorisation, every guessed
+                        // position of the block gets fresh ones.
+                        let fresh = fresh_iterations.is_none() || !keep_factors;
+                        if fresh {
+                            solver.forget_factors();
+                        }
+                        let angles: Vec<f64> =
+                            solver.mesh().zones.iter().map(|z| z.omega * t).collect();
+                        let sol = solver.solve_from(&angles, Some(g), progress);
+                        if let Ok(sol) = &sol {
+                            let its = sol.info.iterations;
+                            match fresh_iterations {
+                                Some(f) if !fresh => {
+                                    keep_factors =
+                                        (its as f64) <= f as f64 + settings.params.factor_cost;
+                                }
+                                _ => fresh_iterations = Some(its),
+                            }
+                        }
+                        sol
+                    }
+                    None => solver.solve_at_time(t, progress),
+                }
+                .map_err(|e| solve_error(e, k, t))?;
                 check_finite(&sol, k, t)?;
                 sink(SolvedStep {
                     stored: s,
@@ -721,27 +790,48 @@ pub fn run(
         ),
         None => (0, stored_total),
     };
-    // The block is solved in `lanes` contiguous sub-blocks at once; each continues after the
-    // contiguous run of complete parts from its start.
-    let have_parts = options.shard.is_some() || store::is_hdf5(&layout_path);
-    let lanes = settings.lanes.clamp(1, (block_end - block_start).max(1));
-    let lane_blocks: Vec<(usize, usize, usize)> = (0..lanes)
-        .map(|l| {
-            let start = block_start + l * (block_end - block_start) / lanes;
-            let end = block_start + (l + 1) * (block_end - block_start) / lanes;
-            let done = if have_parts {
-                complete_parts_from(&parts, start).min(end)
-            } else {
-                start
-            };
-            (start, done, end)
-        })
-        .collect();
-    let done: usize = lane_blocks.iter().map(|&(s, d, _)| d - s).sum();
     let mesh = settings
         .geometry
         .mesh()
         .map_err(|e| geometry_error(settings.geometry.name(), e))?;
+    // With the mixer's quarter-turn mirror symmetry, a position a quarter turn (`q` stored
+    // steps) after a stored one starts from that one's mirror image: the positions are solved
+    // in phases of `q`, each after the one its guesses come from.
+    let mirror = if options.shard.is_none() {
+        settings.mirror_steps(&mesh)
+    } else {
+        None
+    };
+    let phases: Vec<(usize, usize)> = match &mirror {
+        Some((_, q)) => (block_start..block_end)
+            .step_by(*q)
+            .map(|s| (s, (s + q).min(block_end)))
+            .collect(),
+        None => vec![(block_start, block_end)],
+    };
+    // Each phase is solved in `lanes` contiguous sub-blocks at once; each continues after the
+    // contiguous run of complete parts from its start.
+    let have_parts = options.shard.is_some() || store::is_hdf5(&layout_path);
+    let phase_blocks: Vec<Vec<(usize, usize, usize)>> = phases
+        .iter()
+        .map(|&(p0, p1)| {
+            let lanes = settings.lanes.clamp(1, (p1 - p0).max(1));
+            (0..lanes)
+                .map(|l| {
+                    let start = p0 + l * (p1 - p0) / lanes;
+                    let end = p0 + (l + 1) * (p1 - p0) / lanes;
+                    let done = if have_parts {
+                        complete_parts_from(&parts, start).min(end)
+                    } else {
+                        start
+                    };
+                    (start, done, end)
+                })
+                .collect()
+        })
+        .collect();
+    let lane_blocks: Vec<(usize, usize, usize)> = phase_blocks.concat();
+    let done: usize = lane_blocks.iter().map(|&(s, d, _)| d - s).sum();
     let stored_mesh = StoredMesh::from_mesh(&mesh);
     let cells = mesh.n_cells();
     let restart = if done > 0 && settings.mode == Mode::Transient {
@@ -818,6 +908,29 @@ pub fn run(
         bar.set_position((block_start + *count) as u64);
         Ok(())
     };
+    // The mirror image of the stored position `q` steps before, if there is one.
+    let guess = |s: usize| -> Result<Option<State>> {
+        let Some((m, q)) = &mirror else {
+            return Ok(None);
+        };
+        if s < *q {
+            return Ok(None);
+        }
+        let path = part_path(&parts, s - q);
+        let part = store::open(&path)?;
+        let rec = read_step(&part.group("step")?, mesh.zones.len())
+            .with_context(|| format!("reading {}", path.display()))?;
+        let field = |n: &str| rec.field(n).expect("a stored field");
+        let state = State {
+            u: field("u")
+                .iter()
+                .zip(field("v"))
+                .map(|(&u, &v)| [u, v])
+                .collect(),
+            p: field("p").to_vec(),
+        };
+        Ok(Some(m.state(&state)))
+    };
     let solve_lane = |&(_, done, end): &(usize, usize, usize)| -> Result<()> {
         let from = ResumeFrom {
             stored_done: done,
@@ -825,7 +938,7 @@ pub fn run(
             stored_end: Some(end),
         };
         let r = if done < end {
-            solve(&settings, mesh.clone(), from, progress, &sink)
+            solve_guessed(&settings, mesh.clone(), from, progress, &guess, &sink)
         } else {
             Ok(())
         };
@@ -837,9 +950,11 @@ pub fn run(
         }
         r
     };
-    let result = if lanes == 1 {
-        solve_lane(&lane_blocks[0])
-    } else {
+    let run_phase = |lane_blocks: &[(usize, usize, usize)]| -> Result<()> {
+        let lanes = lane_blocks.len();
+        if lanes == 1 {
+            return solve_lane(&lane_blocks[0]);
+        }
         // Each lane gets its share of the threads (the solve's bits do not depend on them).
         let threads = (rayon::current_num_threads() / lanes).max(1);
         let results: Vec<Result<()>> = std::thread::scope(|scope| {
@@ -868,6 +983,7 @@ pub fn run(
             None => all.into_iter().next().map_or(Ok(()), Err),
         }
     };
+    let result = phase_blocks.iter().try_for_each(|blocks| run_phase(blocks));
     let solve_seconds = started.elapsed().as_secs_f64();
     let written = *written.lock().unwrap_or_else(|e| e.into_inner());
     result.with_context(|| {

@@ -11,12 +11,14 @@
 //! - [`quasi_steady`]: one steady Stokes solve per rotor position.
 //! - [`transient`]: time marching on the sliding mesh (BDF2), inertia kept.
 //! - [`window`]: one matrix pattern (and symbolic analysis) for a window of rotor angles.
+//! - [`mirror`]: the mixer's quarter-turn mirror symmetry, as a warm start.
 
 pub mod anderson;
 pub mod assemble;
 pub mod gradient;
 pub mod linear;
 pub mod links;
+pub mod mirror;
 pub mod params;
 pub mod pattern;
 pub mod projection;
@@ -30,6 +32,7 @@ pub(crate) mod vector_state;
 pub mod window;
 
 pub use assemble::State;
+pub use mirror::QuarterTurnMirror;
 pub use params::{Factorisation, FlowParams};
 pub use quasi_steady::QuasiSteadySolver;
 pub use solution::{NodeLocation, Solution, TrackingNodes};

@@ -61,6 +61,13 @@ impl QuasiSteadySolver {
         self.body_force = force;
     }
 
+    /// Drops the numeric factors (the symbolic analyses stay), so the next solve factorises
+    /// afresh: for a guess from elsewhere (a mirror image), whose matrix the last factors do
+    /// not approximate.
+    pub fn forget_factors(&mut self) {
+        self.direct.forget_factors();
+    }
+
     /// Forgets the previous solution, so the next solve starts from rest.
     pub fn reset(&mut self) {
         self.warm = None;
@@ -73,6 +80,31 @@ impl QuasiSteadySolver {
         zone_angles: &[f64],
         progress: &dyn Progress,
     ) -> Result<Solution, FlowError> {
+        self.solve_from(zone_angles, None, progress)
+    }
+
+    /// As [`solve`](Self::solve), starting from `guess` when given (one value per cell, e.g.
+    /// a [`QuarterTurnMirror`](super::QuarterTurnMirror) image of an earlier solution) instead
+    /// of the extrapolation of the last solutions. The factors of the last solve are kept.
+    pub fn solve_from(
+        &mut self,
+        zone_angles: &[f64],
+        guess: Option<State>,
+        progress: &dyn Progress,
+    ) -> Result<Solution, FlowError> {
+        if let Some(g) = &guess {
+            if g.u.len() != self.mesh.n_cells() || g.p.len() != self.mesh.n_cells() {
+                return Err(FlowError::invalid(
+                    "guess",
+                    format!(
+                        "needs one value per cell ({}), got {} velocities and {} pressures",
+                        self.mesh.n_cells(),
+                        g.u.len(),
+                        g.p.len()
+                    ),
+                ));
+            }
+        }
         if zone_angles.len() != self.mesh.zones.len() {
             return Err(FlowError::invalid(
                 "zone_angles",
@@ -93,7 +125,10 @@ impl QuasiSteadySolver {
         }
         let pose = self.mesh.pose(zone_angles);
         let ops = self.window.operators(&self.mesh, &pose);
-        let initial = self.initial_guess(zone_angles);
+        let initial = match guess {
+            Some(g) => g,
+            None => self.initial_guess(zone_angles),
+        };
         let step = self.solves;
         self.solves += 1;
         let sol = solve_pose(

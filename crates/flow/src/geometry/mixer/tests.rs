@@ -1,7 +1,7 @@
 use std::f64::consts::PI;
 
 use super::*;
-use crate::mesh::{MeshQuality, Pose};
+use crate::mesh::MeshQuality;
 
 impl MixerCounts {
     fn cells(&self) -> usize {
@@ -107,62 +107,4 @@ fn impossible_mixers_name_the_parameter() {
     };
     let e = root.mesh().unwrap_err().to_string();
     assert!(e.contains("rotor.root_radius"), "{e}");
-}
-
-/// The mirror symmetry a quasi-steady sweep could use (docs/flow-performance.md, "What is
-/// left"): with the default tip angles (0 and 90 degrees, counter-rotating at a 1:1 ratio) and
-/// a ray count `n_theta` divisible by 4, the posed mesh a quarter turn later is the mirror image
-/// (x -> -x) of the posed mesh now, cell for cell, the rotor discs swapped: every mirrored
-/// centroid lands on a distinct cell of the later pose, of the other rotor's zone.
-#[test]
-fn a_quarter_turn_later_the_mesh_is_the_mirror_image_cell_for_cell() {
-    let g = MixerGeometry::default();
-    assert_eq!(g.counts().n_theta % 4, 0);
-    let mesh = g.mesh().unwrap();
-    let omegas: Vec<f64> = mesh.zones.iter().map(|z| z.omega).collect();
-    let quarter = 0.5 * PI / omegas[1].abs();
-    let scale = g.lobe_radius();
-    for t in [0.0, 0.0123, 0.3] {
-        let now = Pose::new(&mesh, &omegas.iter().map(|w| w * t).collect::<Vec<_>>());
-        let later = Pose::new(
-            &mesh,
-            &omegas.iter().map(|w| w * (t + quarter)).collect::<Vec<_>>(),
-        );
-        // Cells of the later pose by their centroid, on a grid finer than any cell.
-        let h = 1e-3;
-        let key = |x: Point| ((x[0] / h).floor() as i64, (x[1] / h).floor() as i64);
-        let mut grid = std::collections::HashMap::<(i64, i64), Vec<usize>>::new();
-        for (c, &x) in later.cell_centroid.iter().enumerate() {
-            grid.entry(key(x)).or_default().push(c);
-        }
-        let mut hit = vec![false; mesh.n_cells()];
-        for (c, x) in now.cell_centroid.iter().enumerate() {
-            let m = [-x[0], x[1]];
-            let (i, j) = key(m);
-            let (d, q) = (-1..=1)
-                .flat_map(|di| (-1..=1).map(move |dj| (i + di, j + dj)))
-                .filter_map(|k| grid.get(&k))
-                .flatten()
-                .map(|&q| {
-                    let y = later.cell_centroid[q];
-                    ((y[0] - m[0]).hypot(y[1] - m[1]), q)
-                })
-                .fold(
-                    (f64::INFINITY, usize::MAX),
-                    |a, b| if b.0 < a.0 { b } else { a },
-                );
-            assert!(
-                d < 1e-12 * scale,
-                "t = {t}, cell {c}: nearest mirror {d:e} m away"
-            );
-            assert!(!hit[q], "t = {t}: cell {q} is the mirror of two cells");
-            hit[q] = true;
-            let zone = [0, 2, 1][mesh.cell_zone[c]];
-            assert_eq!(mesh.cell_zone[q], zone, "t = {t}, cell {c}");
-            let (va, vb) = (now.cell_volume[c], later.cell_volume[q]);
-            // Round-off of the turned coordinates (1e-14 of the chamber) times a perimeter.
-            let bound = 1e-14 * scale * 4.0 * va.sqrt();
-            assert!((va - vb).abs() <= bound, "t = {t}, cell {c}: {va} and {vb}");
-        }
-    }
 }
