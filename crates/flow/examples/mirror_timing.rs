@@ -3,8 +3,9 @@
 //! `cargo run --release -p dispmix-flow --example mirror_timing -- [n] [resolution] [positions]`.
 //!
 //! Solves `positions` consecutive positions 1 ms apart (the first from rest), then the same
-//! number a quarter turn later, each from the mirror image of its counterpart with fresh
-//! factors (as the flow stage does; `KEEP=1` keeps the factors after the first), and prints the mean wall seconds, iterations and
+//! number a quarter turn later, each from the mirror image of its counterpart (as the flow
+//! stage does: the first factorises afresh, the next keep its factors while they serve), and
+//! prints the mean wall seconds, iterations and
 //! factorisations per position of each kind, and the largest velocity difference between a
 //! mirrored position and a direct solve of it from rest.
 
@@ -67,9 +68,6 @@ fn main() {
     for (k, state) in states.iter().enumerate().skip(1) {
         let time = k as f64 * 1e-3 + mirror.quarter;
         let t = Instant::now();
-        if k == 1 || std::env::var_os("KEEP").is_none() {
-            solver.forget_factors();
-        }
         let sol = solver
             .solve_from(&angles(time), Some(mirror.state(state)), &NoProgress)
             .expect("mirrored solve");

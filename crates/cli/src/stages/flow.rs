@@ -26,9 +26,9 @@ use crate::cache::Fingerprint;
 use crate::case::{Case, FlowSection};
 use crate::error::InputError;
 use crate::store::flow::{
-    read_mesh, read_restart, read_step, step_name, write_distributions, write_mesh, write_restart,
-    write_step, write_step_summaries, xdmf, Distributions, StepRecord, StepSummary, StoredMesh,
-    TrackingMap, TrackingZone,
+    read_cell_state, read_mesh, read_restart, read_step, step_name, write_distributions,
+    write_mesh, write_restart, write_step, write_step_summaries, xdmf, Distributions, StepRecord,
+    StepSummary, StoredMesh, TrackingMap, TrackingZone,
 };
 use crate::store::{self, write_attr, write_str_attr};
 
@@ -491,38 +491,13 @@ pub fn solve_guessed(
             let mut solver = QuasiSteadySolver::new(mesh, settings.params.clone())
                 .map_err(|e| InputError::new(format!("flow: {e}")))?;
             let end = from.stored_end.unwrap_or(stored.len()).min(stored.len());
-            // Iterations of the last guessed solve with fresh factors; whether the factors of
-            // the position before still serve a guessed one.
-            let mut fresh_iterations: Option<usize> = None;
-            let mut keep_factors = true;
             for (s, &k) in stored.iter().enumerate().take(end).skip(from.stored_done) {
                 let t = k as f64 * dt;
                 let sol = match guess(s)? {
                     Some(g) => {
-                        // The factors of an unguessed position belong to another region of
-                        // the turn. Those of the guessed position before serve in a fine
-                        // sweep (181k cells, 1 ms apart: 4-5 iterations, as with fresh ones)
-                        // but not in a coarse one (20k cells, 3.6 degrees: 15-28 against
-                        // 3-8): once they cost more than a factorisation, every guessed
-                        // position of the block gets fresh ones.
-                        let fresh = fresh_iterations.is_none() || !keep_factors;
-                        if fresh {
-                            solver.forget_factors();
-                        }
                         let angles: Vec<f64> =
                             solver.mesh().zones.iter().map(|z| z.omega * t).collect();
-                        let sol = solver.solve_from(&angles, Some(g), progress);
-                        if let Ok(sol) = &sol {
-                            let its = sol.info.iterations;
-                            match fresh_iterations {
-                                Some(f) if !fresh => {
-                                    keep_factors =
-                                        (its as f64) <= f as f64 + settings.params.factor_cost;
-                                }
-                                _ => fresh_iterations = Some(its),
-                            }
-                        }
-                        sol
+                        solver.solve_from(&angles, Some(g), progress)
                     }
                     None => solver.solve_at_time(t, progress),
                 }
@@ -917,18 +892,8 @@ pub fn run(
             return Ok(None);
         }
         let path = part_path(&parts, s - q);
-        let part = store::open(&path)?;
-        let rec = read_step(&part.group("step")?, mesh.zones.len())
+        let state = read_cell_state(&store::open(&path)?.group("step")?)
             .with_context(|| format!("reading {}", path.display()))?;
-        let field = |n: &str| rec.field(n).expect("a stored field");
-        let state = State {
-            u: field("u")
-                .iter()
-                .zip(field("v"))
-                .map(|(&u, &v)| [u, v])
-                .collect(),
-            p: field("p").to_vec(),
-        };
         Ok(Some(m.state(&state)))
     };
     let solve_lane = |&(_, done, end): &(usize, usize, usize)| -> Result<()> {
@@ -976,12 +941,11 @@ pub fn run(
                 .collect()
         });
         // The first lane's own failure, not the stops it caused in the others.
-        let mut errors = results.into_iter().filter_map(Result::err);
-        let all: Vec<anyhow::Error> = errors.by_ref().collect();
-        match all.iter().position(|e| !e.is::<LaneStopped>()) {
-            Some(i) => Err(all.into_iter().nth(i).expect("found above")),
-            None => all.into_iter().next().map_or(Ok(()), Err),
-        }
+        results
+            .into_iter()
+            .filter_map(Result::err)
+            .min_by_key(|e| e.is::<LaneStopped>())
+            .map_or(Ok(()), Err)
     };
     let result = phase_blocks.iter().try_for_each(|blocks| run_phase(blocks));
     let solve_seconds = started.elapsed().as_secs_f64();

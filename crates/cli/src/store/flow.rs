@@ -920,6 +920,16 @@ fn read_tracking(g: &Group, zones: usize) -> Result<Vec<Vec<[f64; 7]>>> {
         .collect()
 }
 
+/// The solver state (velocity and pressure per cell) of a step group written by
+/// [`write_step`], without the rest of the step.
+pub fn read_cell_state(g: &Group) -> Result<State> {
+    let (u, v) = (read_f64(g, "u")?, read_f64(g, "v")?);
+    Ok(State {
+        u: u.into_iter().zip(v).map(|(u, v)| [u, v]).collect(),
+        p: read_f64(g, "p")?,
+    })
+}
+
 /// Reads a step group written by [`write_step`].
 pub fn read_step(g: &Group, zones: usize) -> Result<StepRecord> {
     Ok(StepRecord {

@@ -23,6 +23,16 @@ pub struct QuasiSteadySolver {
     warm: Option<(State, Vec<f64>)>,
     older: Option<(State, Vec<f64>)>,
     solves: usize,
+    guessed: Option<GuessedRun>,
+}
+
+/// A run of solves from given guesses, one after the other.
+#[derive(Debug, Clone, Copy)]
+struct GuessedRun {
+    /// Iterations of its last solve with fresh factors.
+    fresh_iterations: usize,
+    /// Whether the factors of the solve before still serve the next one.
+    keep_factors: bool,
 }
 
 impl QuasiSteadySolver {
@@ -38,6 +48,7 @@ impl QuasiSteadySolver {
             warm: None,
             older: None,
             solves: 0,
+            guessed: None,
         })
     }
 
@@ -61,17 +72,11 @@ impl QuasiSteadySolver {
         self.body_force = force;
     }
 
-    /// Drops the numeric factors (the symbolic analyses stay), so the next solve factorises
-    /// afresh: for a guess from elsewhere (a mirror image), whose matrix the last factors do
-    /// not approximate.
-    pub fn forget_factors(&mut self) {
-        self.direct.forget_factors();
-    }
-
     /// Forgets the previous solution, so the next solve starts from rest.
     pub fn reset(&mut self) {
         self.warm = None;
         self.older = None;
+        self.guessed = None;
     }
 
     /// Solves with zone `z` turned by `zone_angles[z]` (rad) from the mesh's reference pose.
@@ -85,7 +90,14 @@ impl QuasiSteadySolver {
 
     /// As [`solve`](Self::solve), starting from `guess` when given (one value per cell, e.g.
     /// a [`QuarterTurnMirror`](super::QuarterTurnMirror) image of an earlier solution) instead
-    /// of the extrapolation of the last solutions. The factors of the last solve are kept.
+    /// of the extrapolation of the last solutions.
+    ///
+    /// The factors of a solve without a guess belong to another region of the turn, so the
+    /// first of a run of guessed solves factorises afresh. Those of the guessed solve before
+    /// serve in a fine sweep (181k cells, 1 ms apart: 4-5 iterations, as with fresh ones) but
+    /// not in a coarse one (20k cells, 3.6 degrees: 15-28 against 3-8): once they cost more
+    /// than `factor_cost` iterations over a fresh start, every later guessed solve of the run
+    /// factorises afresh.
     pub fn solve_from(
         &mut self,
         zone_angles: &[f64],
@@ -125,6 +137,11 @@ impl QuasiSteadySolver {
         }
         let pose = self.mesh.pose(zone_angles);
         let ops = self.window.operators(&self.mesh, &pose);
+        let fresh = guess.is_some() && self.guessed.is_none_or(|g| !g.keep_factors);
+        if fresh {
+            self.direct.forget_factors();
+        }
+        let guessed = guess.is_some();
         let initial = match guess {
             Some(g) => g,
             None => self.initial_guess(zone_angles),
@@ -142,6 +159,18 @@ impl QuasiSteadySolver {
             progress,
         )?;
         self.older = self.warm.replace((sol.state.clone(), zone_angles.to_vec()));
+        let its = sol.info.iterations;
+        self.guessed = match (guessed, self.guessed) {
+            (false, _) => None,
+            (true, Some(g)) if !fresh => Some(GuessedRun {
+                keep_factors: its as f64 <= g.fresh_iterations as f64 + self.params.factor_cost,
+                ..g
+            }),
+            (true, previous) => Some(GuessedRun {
+                fresh_iterations: its,
+                keep_factors: previous.is_none_or(|g| g.keep_factors),
+            }),
+        };
         Ok(build(&self.mesh, &ops, &self.params, zone_angles, sol))
     }
 

@@ -173,8 +173,8 @@ fn the_mirrored_flow_a_quarter_turn_later_is_the_flow_there() {
         .map(|z| z.omega * (t + mirror.quarter))
         .collect();
     let guess = mirror.state(&now.state());
-    // The factors of t approximate the matrix of t, not its mirror image.
-    solver.forget_factors();
+    // The factors of t approximate the matrix of t, not its mirror image: the guessed solve
+    // factorises afresh.
     let mirrored = solver
         .solve_from(&angles, Some(guess), &NoProgress)
         .unwrap();
