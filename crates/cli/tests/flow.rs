@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 use dispmix_cli::case::Case;
+use dispmix_cli::stages::dem::campaign::Shard;
 use dispmix_cli::stages::flow::{parts_dir, run, RunOptions};
 use dispmix_cli::store::flow::{FlowFile, CELL_FIELDS, NODE_INTERFACE};
 use flow::NoProgress;
@@ -500,7 +501,7 @@ fn mirrored_positions_give_the_file_solved_without_them() {
         2 * sb < sa,
         "mirrored positions took {sb} iterations, solved ones {sa}"
     );
-    // Two lanes in each phase.
+    // Two lanes, each with the same slice of both quarter turns.
     let two = dir.path().join("two.h5");
     run_case(
         &Case::from_toml(&toml(true, 2), "test").unwrap(),
@@ -514,4 +515,24 @@ fn mirrored_positions_give_the_file_solved_without_them() {
     assert!(run_case(&with, &killed, false, Some(12)).is_err());
     assert_eq!(run_case(&with, &killed, true, None).unwrap(), 12);
     assert_files_agree(&plain, &killed, 14, "mirrored, killed and resumed");
+    // Shards take the same slice of each quarter turn, so theirs are mirrored too: shard 1 of 2
+    // solves positions 5..10 and 15..14 (none), shard 0 positions 0..5 and 10..14, the last
+    // four from its own first ones.
+    let sharded = dir.path().join("sharded.h5");
+    let bar = indicatif::ProgressBar::hidden();
+    for index in [1, 0] {
+        let shard = RunOptions {
+            shard: Some(Shard { index, count: 2 }),
+            ..RunOptions::default()
+        };
+        let o = run(&with, &sharded, shard, &NoProgress, &bar).unwrap();
+        assert_eq!(o.stored, [9, 5][index], "shard {index}");
+    }
+    assert_eq!(run_case(&with, &sharded, true, None).unwrap(), 14);
+    assert_eq!(
+        iterations(&sharded)[10..],
+        b[10..],
+        "the shard's mirrored positions, as the one lane's"
+    );
+    assert_files_agree(&plain, &sharded, 14, "mirrored, two shards");
 }

@@ -9,9 +9,10 @@ system can run it.
 
 - ``"dem"``: shard K takes every N-th run (``dispmix dem campaign --shard K/N``), then
   ``dispmix dem merge``; the merged file equals the serial one (each run is seeded by its index).
-- ``"flow"``: shard K solves the K-th contiguous block of rotor positions into ``flow.h5.parts/``
-  (``dispmix flow --shard K/N``), then ``dispmix flow --resume`` assembles ``flow.h5``; each block
-  starts from rest, so the fields equal the serial run's to the Picard tolerance.
+- ``"flow"``: shard K solves the K-th slice of rotor positions into ``flow.h5.parts/``
+  (``dispmix flow --shard K/N``; one contiguous block, or with mirror images the same slice of
+  every quarter turn), then ``dispmix flow --resume`` assembles ``flow.h5``; each block starts
+  from rest or from mirror images, so the fields equal the serial run's to the Picard tolerance.
 
 Example::
 

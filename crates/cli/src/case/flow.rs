@@ -44,15 +44,17 @@ pub struct FlowSection {
     pub tolerance: f64,
     /// Most Picard iterations per solve (default 200).
     pub max_iterations: usize,
-    /// Quasi-steady mode: the stored positions are split into this many contiguous blocks,
-    /// solved at the same time, each on its share of the threads (warm-started along its
-    /// block, the first position of each from rest); 0 = automatic: 2 in quasi-steady mode, 1
-    /// in transient mode, whose steps follow one another (default 0).
+    /// Quasi-steady mode: the stored positions are split into this many lanes of contiguous
+    /// blocks (one block each, or with `mirror` the same slice of every quarter turn), solved
+    /// at the same time, each on its share of the threads (warm-started along its block, the
+    /// first position of each from rest or its mirror image); 0 = automatic: 2 in quasi-steady
+    /// mode, 1 in transient mode, whose steps follow one another (default 0).
     pub lanes: usize,
     /// Quasi-steady mode: a position a quarter turn after a stored one starts from that one's
     /// mirror image, which the default mixer's symmetry makes the flow there to the tolerance
     /// (so it converges in a few iterations); used when the mesh has the symmetry and the
-    /// quarter turn is a whole number of stored steps, not in `--shard` runs (default true).
+    /// quarter turn is a whole number of stored steps, in lanes and `--shard` runs alike
+    /// (default true).
     pub mirror: bool,
     /// `[flow.mixer]`.
     pub mixer: MixerSection,

@@ -66,8 +66,9 @@ enum Command {
         /// Continue an interrupted run from its last stored step.
         #[arg(long)]
         resume: bool,
-        /// Solve only block K of N of the rotor positions (quasi-steady mode) into NAME.parts/
-        /// and stop; once every shard is done, a run with --resume assembles the file.
+        /// Solve only slice K of N of the rotor positions (quasi-steady mode; the same slice of
+        /// every quarter turn with mirror images) into NAME.parts/ and stop; once every shard
+        /// is done, a run with --resume assembles the file.
         #[arg(long)]
         shard: Option<crate::stages::dem::campaign::Shard>,
     },

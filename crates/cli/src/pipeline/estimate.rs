@@ -9,7 +9,9 @@
 //!   mesh, times the stored positions, per power-law index, plus a cold first position per
 //!   lane (3 warm ones, measured ratio at 20k cells). With `flow.lanes` blocks solved at once,
 //!   the positions are timed on a lane's share of the threads and a task takes that share of
-//!   a node's 2 cores.
+//!   a node's 2 cores. With mirror images (`flow.mirror`, the default mixer), the positions
+//!   past the first quarter turn cost what two such solves on the quick mesh cost (the first
+//!   of a block with fresh factors, a later one keeping them), scaled alike.
 //! - **track**: one steady tracking step of the case's tracers (every nodal fit prepared, as a
 //!   long run soon has them) is timed on the mixer's nodes at the case's resolution (synthetic
 //!   values), scaled linearly with the number of tracers, times the records (periods x
@@ -69,24 +71,65 @@ impl StageCost {
     }
 }
 
-fn flow_cells(geometry: &Geometry) -> Result<usize> {
-    Ok(geometry.mesh()?.n_cells())
+/// Seconds of the kinds of quasi-steady position a sweep solves, measured on one mesh.
+struct PositionTimes {
+    /// A warm position (from the previous ones).
+    warm: f64,
+    /// The first position of a block, from rest.
+    cold: f64,
+    /// From a mirror image a quarter turn before: the first of a block (fresh factors) and a
+    /// later one; `None` when the mesh has no such symmetry or mirror images are off.
+    mirrored: Option<(f64, f64)>,
+    cells: usize,
 }
 
-/// Seconds of one warm quasi-steady position (and of the cold first one) on `geometry`.
-fn time_positions(settings: &FlowSettings, geometry: &Geometry) -> Result<(f64, f64, usize)> {
+/// Times a cold position, two warm ones and, with `mirror`, two from their mirror images (as
+/// the flow stage solves them, `solve_guessed`) on `geometry`.
+fn time_positions(
+    settings: &FlowSettings,
+    geometry: &Geometry,
+    mirror: bool,
+) -> Result<PositionTimes> {
     let mesh = geometry.mesh()?;
     let cells = mesh.n_cells();
-    let mut solver = flow::solver::QuasiSteadySolver::new(mesh, settings.params.clone())?;
+    let image = if mirror {
+        flow::solver::QuarterTurnMirror::new(&mesh)
+    } else {
+        None
+    };
+    let angles = |t: f64| -> Vec<f64> { mesh.zones.iter().map(|z| z.omega * t).collect() };
+    let mut solver = flow::solver::QuasiSteadySolver::new(mesh.clone(), settings.params.clone())?;
     let t0 = Instant::now();
     solver.solve_at_time(0.0, &flow::NoProgress)?;
     let cold = t0.elapsed().as_secs_f64();
     // Two warm positions, as the sweep solves them (each from the previous one).
     let t1 = Instant::now();
-    solver.solve_at_time(settings.dt, &flow::NoProgress)?;
-    solver.solve_at_time(2.0 * settings.dt, &flow::NoProgress)?;
+    let a = solver.solve_at_time(settings.dt, &flow::NoProgress)?;
+    let b = solver.solve_at_time(2.0 * settings.dt, &flow::NoProgress)?;
     let warm = 0.5 * t1.elapsed().as_secs_f64();
-    Ok((warm, cold, cells))
+    let mirrored = match image {
+        Some(m) => {
+            let mut time = |k: f64, state| -> Result<f64> {
+                let t = Instant::now();
+                solver.solve_from(
+                    &angles(m.quarter + k * settings.dt),
+                    Some(state),
+                    &flow::NoProgress,
+                )?;
+                Ok(t.elapsed().as_secs_f64())
+            };
+            let first = time(1.0, m.state(&a.state()))?;
+            let later = time(2.0, m.state(&b.state()))?;
+            Some((first, later))
+        }
+        None => None,
+    };
+    Ok(PositionTimes {
+        warm,
+        cold,
+        mirrored,
+        cells,
+    })
 }
 
 fn flow_cost(case: &Case, indices: &[f64]) -> Result<StageCost> {
@@ -100,6 +143,10 @@ fn flow_cost(case: &Case, indices: &[f64]) -> Result<StageCost> {
             ..target.clone()
         })
     };
+    let target_mesh = settings.geometry.mesh()?;
+    let cells = target_mesh.n_cells();
+    let quarter = settings.mirror_steps(&target_mesh).map(|m| m.1);
+    drop(target_mesh);
     // With lanes, each block of positions runs on its share of a node's threads: calibrate on
     // that many.
     let lanes = settings.lanes.max(1);
@@ -107,35 +154,55 @@ fn flow_cost(case: &Case, indices: &[f64]) -> Result<StageCost> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()?;
-    let (w1, c1, n1) = pool.install(|| time_positions(&settings, &quick(1.0)))?;
-    let (w2, _, n2) = pool.install(|| time_positions(&settings, &quick(2.12)))?;
-    let exponent = ((w2 / w1).ln() / (n2 as f64 / n1 as f64).ln()).clamp(0.8, 2.0);
-    let cells = flow_cells(&settings.geometry)?;
+    let small = pool.install(|| time_positions(&settings, &quick(1.0), quarter.is_some()))?;
+    let large = pool.install(|| time_positions(&settings, &quick(2.12), false))?;
+    let (w1, n1) = (small.warm, small.cells);
+    let exponent = ((large.warm / w1).ln() / (large.cells as f64 / n1 as f64).ln()).clamp(0.8, 2.0);
     let scale = (cells as f64 / n1 as f64).powf(exponent);
+    // The positions as the stage solves them: each lane's blocks (slices of every quarter turn
+    // with mirror images), the first of each from rest or from fresh factors. Shards on other
+    // nodes solve slices the same way (each starting its own blocks once more: not counted).
     let positions = settings.stored_steps().len();
-    // Blocks of positions are independent (`dispmix flow --shard`, and the lanes within a
-    // run): one task per position, each lane's block starting cold once.
-    let cold_extra = scale * (c1 - w1).max(0.0);
-    let per_position = scale * w1;
-    let mut tasks = vec![per_position; positions * indices.len()];
-    for t in tasks
-        .iter_mut()
-        .step_by((positions / lanes.min(positions.max(1))).max(1))
-    {
-        *t += cold_extra;
+    let (first_mirrored, mirrored) = small.mirrored.unwrap_or((small.cold, w1));
+    let mut one = Vec::with_capacity(positions);
+    for blocks in crate::stages::flow::lane_blocks(positions, quarter, None, lanes) {
+        for (start, end) in blocks {
+            let past_quarter = quarter.is_some_and(|q| start >= q) && small.mirrored.is_some();
+            one.extend((start..end).map(|s| {
+                scale
+                    * match (past_quarter, s == start) {
+                        (false, true) => small.cold,
+                        (false, false) => w1,
+                        (true, true) => first_mirrored,
+                        (true, false) => mirrored,
+                    }
+            }));
+        }
     }
+    let tasks = one.repeat(indices.len());
+    let mirror_basis = match (quarter, small.mirrored) {
+        (Some(q), Some((f, l))) => format!(
+            "; from mirror images past the first quarter turn ({q} positions): {f:.2} s the \
+             first of a block, {l:.2} s later ones"
+        ),
+        (Some(_), None) => "; mirror images not timed (no symmetry at the calibration mesh): \
+                            as warm positions"
+            .into(),
+        (None, _) => String::new(),
+    };
     Ok(StageCost {
         stage: "flow".into(),
         tasks,
         cores_per_task: (2 / lanes).max(1),
         basis: format!(
             "{positions} positions x {} n on {cells} cells in {lanes} lane(s) of {threads} \
-             thread(s); measured {:.2} s per warm position at {n1} cells, {:.2} s at {n2} \
-             (cells^{exponent:.2}), cold first {:.2} s",
+             thread(s); measured {:.2} s per warm position at {n1} cells, {:.2} s at {} \
+             (cells^{exponent:.2}), cold first {:.2} s{mirror_basis}",
             indices.len(),
             w1,
-            w2,
-            c1
+            large.warm,
+            large.cells,
+            small.cold
         ),
     })
 }

@@ -682,6 +682,34 @@ fn complete_parts_from(parts: &Path, from: usize) -> usize {
     s
 }
 
+/// The blocks of stored positions (`start..end`) each lane solves, in order, for `total`
+/// positions, `lanes` lanes (at least one) and, with `--shard`, shard `(index, count)`.
+///
+/// The positions repeat every `period` of them (a quarter turn with mirror images; else all of
+/// them): a shard takes the same contiguous slice of every period, and each of its lanes the
+/// same part of that slice, so a lane has solved the position a period before each of its own.
+/// With one period this is one contiguous block per lane.
+pub(crate) fn lane_blocks(
+    total: usize,
+    period: Option<usize>,
+    shard: Option<(usize, usize)>,
+    lanes: usize,
+) -> Vec<Vec<(usize, usize)>> {
+    let period = period.unwrap_or(total).clamp(1, total.max(1));
+    let (index, count) = shard.unwrap_or((0, 1));
+    let (a, b) = (index * period / count, (index + 1) * period / count);
+    let lanes = lanes.clamp(1, (b - a).max(1));
+    (0..lanes)
+        .map(|l| {
+            let (la, lb) = (a + l * (b - a) / lanes, a + (l + 1) * (b - a) / lanes);
+            (0..total.div_ceil(period))
+                .map(|p| (p * period + la, (p * period + lb).min(total)))
+                .filter(|&(start, end)| start < end)
+                .collect()
+        })
+        .collect()
+}
+
 /// The error a flow lane stops with when another lane has failed.
 #[derive(Debug, thiserror::Error)]
 #[error("stopped: another block of positions failed")]
@@ -694,9 +722,10 @@ pub struct RunOptions {
     pub resume: bool,
     /// Stop after this many stored steps have been written (tests simulate a killed run).
     pub stop_after: Option<usize>,
-    /// Solve only this shard's contiguous block of the stored positions into the parts folder
-    /// and stop (quasi-steady mode): shards on several machines sharing the folder, then a run
-    /// with `resume` assembles the file from the complete parts.
+    /// Solve only this shard's slice of the stored positions into the parts folder and stop
+    /// (quasi-steady mode; one contiguous block, or with mirror images the same slice of every
+    /// quarter turn, see `lane_blocks`): shards on several machines sharing the folder, then a
+    /// run with `resume` assembles the file from the complete parts.
     pub shard: Option<crate::stages::dem::campaign::Shard>,
 }
 
@@ -758,55 +787,42 @@ pub fn run(
     store::open_parts_dir(&parts, &fp, options.resume || options.shard.is_some())?;
     let layout_path = parts.join("layout.h5");
     let stored_total = settings.stored_steps().len();
-    let (block_start, block_end) = match options.shard {
-        Some(sh) => (
-            sh.index * stored_total / sh.count,
-            (sh.index + 1) * stored_total / sh.count,
-        ),
-        None => (0, stored_total),
-    };
     let mesh = settings
         .geometry
         .mesh()
         .map_err(|e| geometry_error(settings.geometry.name(), e))?;
     // With the mixer's quarter-turn mirror symmetry, a position a quarter turn (`q` stored
-    // steps) after a stored one starts from that one's mirror image: the positions are solved
-    // in phases of `q`, each after the one its guesses come from.
-    let mirror = if options.shard.is_none() {
-        settings.mirror_steps(&mesh)
-    } else {
-        None
-    };
-    let phases: Vec<(usize, usize)> = match &mirror {
-        Some((_, q)) => (block_start..block_end)
-            .step_by(*q)
-            .map(|s| (s, (s + q).min(block_end)))
-            .collect(),
-        None => vec![(block_start, block_end)],
-    };
-    // Each phase is solved in `lanes` contiguous sub-blocks at once; each continues after the
-    // contiguous run of complete parts from its start.
+    // steps) after a stored one starts from that one's mirror image: each lane (of each shard)
+    // takes the same slice of every quarter turn, so it has solved every position its guesses
+    // come from itself.
+    let mirror = settings.mirror_steps(&mesh);
+    let shard = options.shard.map(|s| (s.index, s.count));
     let have_parts = options.shard.is_some() || store::is_hdf5(&layout_path);
-    let phase_blocks: Vec<Vec<(usize, usize, usize)>> = phases
-        .iter()
-        .map(|&(p0, p1)| {
-            let lanes = settings.lanes.clamp(1, (p1 - p0).max(1));
-            (0..lanes)
-                .map(|l| {
-                    let start = p0 + l * (p1 - p0) / lanes;
-                    let end = p0 + (l + 1) * (p1 - p0) / lanes;
-                    let done = if have_parts {
-                        complete_parts_from(&parts, start).min(end)
-                    } else {
-                        start
-                    };
-                    (start, done, end)
-                })
-                .collect()
-        })
-        .collect();
-    let lane_blocks: Vec<(usize, usize, usize)> = phase_blocks.concat();
-    let done: usize = lane_blocks.iter().map(|&(s, d, _)| d - s).sum();
+    // Each lane's blocks, in the order it solves them; each continues after the contiguous run
+    // of complete parts from its start.
+    let lane_blocks: Vec<Vec<(usize, usize, usize)>> = lane_blocks(
+        stored_total,
+        mirror.as_ref().map(|m| m.1),
+        shard,
+        settings.lanes,
+    )
+    .into_iter()
+    .map(|blocks| {
+        blocks
+            .into_iter()
+            .map(|(start, end)| {
+                let done = if have_parts {
+                    complete_parts_from(&parts, start).min(end)
+                } else {
+                    start
+                };
+                (start, done, end)
+            })
+            .collect()
+    })
+    .collect();
+    let run_total: usize = lane_blocks.iter().flatten().map(|&(s, _, e)| e - s).sum();
+    let done: usize = lane_blocks.iter().flatten().map(|&(s, d, _)| d - s).sum();
     let stored_mesh = StoredMesh::from_mesh(&mesh);
     let cells = mesh.n_cells();
     let restart = if done > 0 && settings.mode == Mode::Transient {
@@ -815,18 +831,19 @@ pub fn run(
     } else {
         None
     };
-    bar.set_length(stored_total as u64);
-    bar.set_position((block_start + done) as u64);
+    bar.set_length(run_total as u64);
+    bar.set_position(done as u64);
     bar.reset_eta();
     let started = Instant::now();
     // The layout's node positions are the solver's, turned back into each zone's frame: their
     // last bits depend on the angle they were turned from. They come from the first position
-    // of the first block with work, whichever lane finishes first; the other lanes wait for it.
+    // of the first lane's first block with work (its first solve); the other lanes wait for it.
     let layout_exists = store::is_hdf5(&layout_path);
     let first_stored = lane_blocks
         .iter()
+        .flatten()
         .find(|&&(_, d, e)| d < e)
-        .map_or(block_start, |&(_, d, _)| d);
+        .map_or(0, |&(_, d, _)| d);
     let map: Mutex<Option<Arc<TrackingMap>>> = Mutex::new(None);
     let map_ready = Condvar::new();
     // Parts are written one at a time (the HDF5 library is serialised anyway), so a stop after
@@ -880,7 +897,7 @@ pub fn run(
             Ok(())
         })?;
         *count += 1;
-        bar.set_position((block_start + *count) as u64);
+        bar.set_position(*count as u64);
         Ok(())
     };
     // The mirror image of the stored position `q` steps before, if there is one.
@@ -896,17 +913,19 @@ pub fn run(
             .with_context(|| format!("reading {}", path.display()))?;
         Ok(Some(m.state(&state)))
     };
-    let solve_lane = |&(_, done, end): &(usize, usize, usize)| -> Result<()> {
-        let from = ResumeFrom {
-            stored_done: done,
-            restart: restart.clone(),
-            stored_end: Some(end),
-        };
-        let r = if done < end {
-            solve_guessed(&settings, mesh.clone(), from, progress, &guess, &sink)
-        } else {
-            Ok(())
-        };
+    // A lane solves its blocks one after the other, each warm-started along itself.
+    let solve_lane = |blocks: &[(usize, usize, usize)]| -> Result<()> {
+        let r = blocks
+            .iter()
+            .filter(|&&(_, done, end)| done < end)
+            .try_for_each(|&(_, done, end)| {
+                let from = ResumeFrom {
+                    stored_done: done,
+                    restart: restart.clone(),
+                    stored_end: Some(end),
+                };
+                solve_guessed(&settings, mesh.clone(), from, progress, &guess, &sink)
+            });
         if r.is_err() {
             failed.store(true, Ordering::SeqCst);
             // Wake the lanes waiting for a layout this lane will not make.
@@ -915,7 +934,7 @@ pub fn run(
         }
         r
     };
-    let run_phase = |lane_blocks: &[(usize, usize, usize)]| -> Result<()> {
+    let run_lanes = || -> Result<()> {
         let lanes = lane_blocks.len();
         if lanes == 1 {
             return solve_lane(&lane_blocks[0]);
@@ -925,13 +944,13 @@ pub fn run(
         let results: Vec<Result<()>> = std::thread::scope(|scope| {
             let handles: Vec<_> = lane_blocks
                 .iter()
-                .map(|block| {
+                .map(|blocks| {
                     scope.spawn(|| {
                         rayon::ThreadPoolBuilder::new()
                             .num_threads(threads)
                             .build()
                             .context("cannot start a flow lane's threads")?
-                            .install(|| solve_lane(block))
+                            .install(|| solve_lane(blocks))
                     })
                 })
                 .collect();
@@ -947,20 +966,20 @@ pub fn run(
             .min_by_key(|e| e.is::<LaneStopped>())
             .map_or(Ok(()), Err)
     };
-    let result = phase_blocks.iter().try_for_each(|blocks| run_phase(blocks));
+    let result = run_lanes();
     let solve_seconds = started.elapsed().as_secs_f64();
     let written = *written.lock().unwrap_or_else(|e| e.into_inner());
     result.with_context(|| {
         format!(
-            "{} of {stored_total} stored steps are kept in {} (rerun with --resume to continue)",
-            block_start + written,
+            "{written} of the {run_total} positions of this run are kept in {} (rerun with \
+             --resume to continue)",
             parts.display()
         )
     })?;
     if options.shard.is_some() {
         return Ok(FlowOutcome {
             cached: false,
-            stored: block_end - block_start,
+            stored: run_total,
             resumed: done,
             cells,
             mean_lambda: f64::NAN,
@@ -1067,5 +1086,63 @@ impl Progress for BarProgress<'_> {
                 "solve {step}: Picard {iteration}, change {change:.1e}"
             ));
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::lane_blocks;
+
+    #[test]
+    fn without_a_period_each_lane_takes_one_contiguous_block() {
+        assert_eq!(lane_blocks(10, None, None, 1), vec![vec![(0, 10)]]);
+        assert_eq!(
+            lane_blocks(10, None, None, 3),
+            vec![vec![(0, 3)], vec![(3, 6)], vec![(6, 10)]]
+        );
+        // Shards split the positions first, then their lanes.
+        assert_eq!(
+            lane_blocks(10, None, Some((1, 2)), 2),
+            vec![vec![(5, 7)], vec![(7, 10)]]
+        );
+        // Never more lanes than positions.
+        assert_eq!(
+            lane_blocks(2, None, None, 8),
+            vec![vec![(0, 1)], vec![(1, 2)]]
+        );
+    }
+
+    #[test]
+    fn with_a_period_a_lane_solves_the_position_a_period_before_each_of_its_own() {
+        for (total, period, shards, lanes) in [(999, 500, 1, 2), (14, 10, 1, 2), (50, 25, 3, 2)] {
+            let mut owner = vec![None; total];
+            for k in 0..shards {
+                let shard = (shards > 1).then_some((k, shards));
+                for (l, blocks) in lane_blocks(total, Some(period), shard, lanes)
+                    .iter()
+                    .enumerate()
+                {
+                    let mut last = None;
+                    for &(start, end) in blocks {
+                        assert!(last.is_none_or(|e| e <= start), "blocks in order");
+                        last = Some(end);
+                        for s in start..end {
+                            assert!(owner[s].is_none(), "position {s} in two lanes");
+                            owner[s] = Some((k, l));
+                        }
+                    }
+                }
+            }
+            for s in 0..total {
+                assert!(owner[s].is_some(), "position {s} in no lane");
+                if s >= period {
+                    assert_eq!(owner[s], owner[s - period], "position {s}");
+                }
+            }
+        }
+        assert_eq!(
+            lane_blocks(14, Some(10), None, 2),
+            vec![vec![(0, 5), (10, 14)], vec![(5, 10)]]
+        );
     }
 }
