@@ -464,11 +464,12 @@ fn mixer_lanes_give_the_one_lane_file() {
     assert_files_agree(&serial, &killed, 7, "three lanes, killed and resumed");
 }
 
-/// The positions a quarter turn after stored ones start from their mirror images
-/// (`flow.mirror`, the default): on a coarse mixer with positions 9 degrees apart (a quarter
-/// turn is 10 of them) the file agrees with the one solved without the mirror to the Picard
-/// tolerance, the mirrored positions take a fraction of the iterations, and a run killed in the
-/// mirrored phase and resumed gives the same file. Release only.
+/// The positions past the first eighth of a turn start from the images of earlier ones
+/// (`flow.mirror`, the default: reversed point reflections, then mirror images a quarter turn
+/// on): on a coarse mixer with positions 9 degrees apart (a quarter turn is 10 of them) the
+/// file agrees with the one solved without them to the Picard tolerance, in one lane, two
+/// lanes and two shards, the positions from images take a fraction of the iterations, and a
+/// run killed among the mirrored positions and resumed gives the same file. Release only.
 #[test]
 #[cfg_attr(debug_assertions, ignore)]
 fn mirrored_positions_give_the_file_solved_without_them() {
@@ -495,11 +496,13 @@ fn mirrored_positions_give_the_file_solved_without_them() {
     };
     let (a, b) = (iterations(&plain), iterations(&mirrored));
     println!("iterations without the mirror {a:?}, with {b:?}");
-    assert_eq!(a[..10], b[..10], "the first quarter turn is solved alike");
-    let (sa, sb): (usize, usize) = (a[10..].iter().sum(), b[10..].iter().sum());
+    // A quarter turn is 10 positions: 0 ..= 5 start from their neighbours, 6 ..= 9 from the
+    // reversed point reflections of 4 ..= 1, 10 ..= 13 from the mirror images of 0 ..= 3.
+    assert_eq!(a[..6], b[..6], "the first eighth of a turn is solved alike");
+    let (sa, sb): (usize, usize) = (a[6..].iter().sum(), b[6..].iter().sum());
     assert!(
         2 * sb < sa,
-        "mirrored positions took {sb} iterations, solved ones {sa}"
+        "positions from images took {sb} iterations, solved ones {sa}"
     );
     // Two lanes, each with the same slice of both quarter turns.
     let two = dir.path().join("two.h5");
@@ -515,9 +518,9 @@ fn mirrored_positions_give_the_file_solved_without_them() {
     assert!(run_case(&with, &killed, false, Some(12)).is_err());
     assert_eq!(run_case(&with, &killed, true, None).unwrap(), 12);
     assert_files_agree(&plain, &killed, 14, "mirrored, killed and resumed");
-    // Shards take the same slice of each quarter turn, so theirs are mirrored too: shard 1 of 2
-    // solves positions 5..10 and 15..14 (none), shard 0 positions 0..5 and 10..14, the last
-    // four from its own first ones.
+    // Shards take the same slice of each quarter turn, so theirs start from images too: shard
+    // 1 of 2 solves positions 3 ..= 5, 6 and 7 from the reflections of 4 and 3, and 13 from the
+    // mirror image of 3; shard 0 the others, each from its own parts.
     let sharded = dir.path().join("sharded.h5");
     let bar = indicatif::ProgressBar::hidden();
     for index in [1, 0] {
@@ -526,13 +529,13 @@ fn mirrored_positions_give_the_file_solved_without_them() {
             ..RunOptions::default()
         };
         let o = run(&with, &sharded, shard, &NoProgress, &bar).unwrap();
-        assert_eq!(o.stored, [9, 5][index], "shard {index}");
+        assert_eq!(o.stored, [8, 6][index], "shard {index}");
     }
     assert_eq!(run_case(&with, &sharded, true, None).unwrap(), 14);
-    assert_eq!(
-        iterations(&sharded)[10..],
-        b[10..],
-        "the shard's mirrored positions, as the one lane's"
+    let sc: usize = iterations(&sharded)[6..].iter().sum();
+    assert!(
+        2 * sc < sa,
+        "the shards' positions from images took {sc} iterations, solved ones {sa}"
     );
     assert_files_agree(&plain, &sharded, 14, "mirrored, two shards");
 }

@@ -145,7 +145,8 @@ fn flow_cost(case: &Case, indices: &[f64]) -> Result<StageCost> {
     };
     let target_mesh = settings.geometry.mesh()?;
     let cells = target_mesh.n_cells();
-    let quarter = settings.mirror_steps(&target_mesh).map(|m| m.1);
+    let images = settings.images(&target_mesh);
+    let quarter = images.as_ref().map(|m| m.quarter);
     drop(target_mesh);
     // With lanes, each block of positions runs on its share of a node's threads: calibrate on
     // that many.
@@ -165,9 +166,11 @@ fn flow_cost(case: &Case, indices: &[f64]) -> Result<StageCost> {
     let positions = settings.stored_steps().len();
     let (first_mirrored, mirrored) = small.mirrored.unwrap_or((small.cold, w1));
     let mut one = Vec::with_capacity(positions);
-    for blocks in crate::stages::flow::lane_blocks(positions, quarter, None, lanes) {
+    let period = images.as_ref().map(|m| (m.quarter, m.reflection.is_some()));
+    for blocks in crate::stages::flow::lane_blocks(positions, period, None, lanes) {
         for (start, end) in blocks {
-            let past_quarter = quarter.is_some_and(|q| start >= q) && small.mirrored.is_some();
+            let past_quarter = images.as_ref().is_some_and(|m| m.source(start).is_some())
+                && small.mirrored.is_some();
             one.extend((start..end).map(|s| {
                 scale
                     * match (past_quarter, s == start) {
@@ -182,8 +185,13 @@ fn flow_cost(case: &Case, indices: &[f64]) -> Result<StageCost> {
     let tasks = one.repeat(indices.len());
     let mirror_basis = match (quarter, small.mirrored) {
         (Some(q), Some((f, l))) => format!(
-            "; from mirror images past the first quarter turn ({q} positions): {f:.2} s the \
-             first of a block, {l:.2} s later ones"
+            "; from mirror images past the first {} ({q} positions a quarter turn): {f:.2} \
+             s the first of a block, {l:.2} s later ones",
+            if period.is_some_and(|p| p.1) {
+                "eighth turn (with point reflections)"
+            } else {
+                "quarter turn"
+            }
         ),
         (Some(_), None) => "; mirror images not timed (no symmetry at the calibration mesh): \
                             as warm positions"

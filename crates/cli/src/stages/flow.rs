@@ -18,7 +18,8 @@ use anyhow::{Context, Result};
 use flow::geometry::{ChannelGeometry, CouetteGeometry, MixerGeometry, RotorProfile};
 use flow::mesh::Mesh;
 use flow::solver::{
-    FlowParams, QuarterTurnMirror, QuasiSteadySolver, Solution, State, TransientSolver,
+    FlowParams, QuarterTurnMirror, QuasiSteadySolver, ReversedReflection, Solution, State,
+    TransientSolver,
 };
 use flow::{FlowError, Progress};
 
@@ -363,26 +364,72 @@ impl FlowSettings {
         })
     }
 
-    /// The quarter-turn mirror map of `mesh` and the quarter turn in stored steps, when the
-    /// positions can start from mirror images: quasi-steady mode, `mirror` on, the mesh
-    /// symmetric ([`QuarterTurnMirror::new`]) and the quarter turn a whole number of stored
-    /// steps.
-    pub fn mirror_steps(&self, mesh: &Mesh) -> Option<(QuarterTurnMirror, usize)> {
+    /// The mixer's symmetries as guesses ([`Images`]), when the positions can start from
+    /// them: quasi-steady mode, `mirror` on, the mesh symmetric ([`QuarterTurnMirror::new`];
+    /// [`ReversedReflection::new`] adds the reflection) and the quarter turn a whole number of
+    /// stored steps.
+    pub fn images(&self, mesh: &Mesh) -> Option<Images> {
         if !self.mirror || self.mode != Mode::QuasiSteady {
             return None;
         }
-        let m = QuarterTurnMirror::new(mesh)?;
-        let q = m.quarter / (self.dt * self.store_every as f64);
+        let mirror = QuarterTurnMirror::new(mesh)?;
+        let q = mirror.quarter / (self.dt * self.store_every as f64);
         let whole = q.round();
         if whole < 1.0 || (q - whole).abs() > 1e-9 * q {
             return None;
         }
-        Some((m, whole as usize))
+        Some(Images {
+            quarter: whole as usize,
+            mirror,
+            reflection: ReversedReflection::new(mesh),
+        })
     }
 
     /// The solver steps that are stored, in order.
     pub fn stored_steps(&self) -> Vec<usize> {
         (0..self.steps).step_by(self.store_every).collect()
+    }
+}
+
+/// The mixer's symmetries as the guesses of a quasi-steady sweep with `quarter` stored steps
+/// per quarter turn: the position `s + quarter` starts from the mirror image of `s`, and with
+/// the reversed point reflection the position `quarter - s` from the reflection of `s` (for
+/// `s < quarter / 2`), so only the positions `0 ..= quarter / 2` start from their neighbours.
+/// Each is still solved to the tolerance.
+#[derive(Debug, Clone)]
+pub struct Images {
+    /// Stored steps per quarter turn.
+    pub quarter: usize,
+    /// `x -> -x`, a quarter turn later.
+    pub mirror: QuarterTurnMirror,
+    /// `(x, y) -> (-x, -y)` with the flow reversed, at a quarter turn minus the time.
+    pub reflection: Option<ReversedReflection>,
+}
+
+impl Images {
+    /// The stored position whose image is the guess for stored position `s`, if any.
+    pub fn source(&self, s: usize) -> Option<usize> {
+        image_source(s, self.quarter, self.reflection.is_some())
+    }
+
+    /// The guess for `s` from `state`, the flow at [`source`](Self::source)`(s)`.
+    pub fn image(&self, s: usize, state: &State) -> State {
+        match &self.reflection {
+            Some(r) if s < self.quarter => r.state(state),
+            _ => self.mirror.state(state),
+        }
+    }
+}
+
+/// See [`Images::source`]: the mirror image from a quarter turn before, else (with
+/// `reflect`) in the second half of the first quarter turn the reflection of `quarter - s`.
+fn image_source(s: usize, quarter: usize, reflect: bool) -> Option<usize> {
+    if s >= quarter {
+        Some(s - quarter)
+    } else if reflect && 2 * s > quarter {
+        Some(quarter - s)
+    } else {
+        None
     }
 }
 
@@ -475,7 +522,7 @@ pub fn solve(
 pub type Guess<'a> = dyn Fn(usize) -> Result<Option<State>> + Sync + 'a;
 
 /// As [`solve`], a quasi-steady position starting from `guess` where it gives one (a mirror
-/// image, see [`FlowSettings::mirror_steps`]).
+/// image, see [`FlowSettings::images`]).
 pub fn solve_guessed(
     settings: &FlowSettings,
     mesh: Mesh,
@@ -685,25 +732,40 @@ fn complete_parts_from(parts: &Path, from: usize) -> usize {
 /// The blocks of stored positions (`start..end`) each lane solves, in order, for `total`
 /// positions, `lanes` lanes (at least one) and, with `--shard`, shard `(index, count)`.
 ///
-/// The positions repeat every `period` of them (a quarter turn with mirror images; else all of
-/// them): a shard takes the same contiguous slice of every period, and each of its lanes the
-/// same part of that slice, so a lane has solved the position a period before each of its own.
-/// With one period this is one contiguous block per lane.
+/// With `images = (quarter, reflect)` (see [`Images`]) the positions repeat every quarter turn;
+/// the positions of a quarter turn solved from their neighbours are all of them, or with
+/// `reflect` those up to its middle, the others starting from their reflections. A shard takes
+/// the same contiguous slice of those, each of its lanes the same part of that slice, and a
+/// lane solves its part, then the reflections of its part, in every quarter turn in order: so
+/// it has solved the source of each of its guesses itself, earlier. Without images this is one
+/// contiguous block per lane.
 pub(crate) fn lane_blocks(
     total: usize,
-    period: Option<usize>,
+    images: Option<(usize, bool)>,
     shard: Option<(usize, usize)>,
     lanes: usize,
 ) -> Vec<Vec<(usize, usize)>> {
-    let period = period.unwrap_or(total).clamp(1, total.max(1));
+    let (period, reflect) = images.unwrap_or((total, false));
+    let period = period.max(1);
+    let own = if reflect { period / 2 + 1 } else { period };
     let (index, count) = shard.unwrap_or((0, 1));
-    let (a, b) = (index * period / count, (index + 1) * period / count);
+    let (a, b) = (index * own / count, (index + 1) * own / count);
     let lanes = lanes.clamp(1, (b - a).max(1));
     (0..lanes)
         .map(|l| {
             let (la, lb) = (a + l * (b - a) / lanes, a + (l + 1) * (b - a) / lanes);
+            let mut slice = vec![(la, lb)];
+            // The reflections `period - r` of its `r` in `1 .. period / 2` (exclusive).
+            let (lo, hi) = (la.max(1), lb.min(period.div_ceil(2)));
+            if reflect && lo < hi {
+                slice.push((period - hi + 1, period - lo + 1));
+            }
             (0..total.div_ceil(period))
-                .map(|p| (p * period + la, (p * period + lb).min(total)))
+                .flat_map(|p| {
+                    slice
+                        .iter()
+                        .map(move |&(x, y)| (p * period + x, (p * period + y).min(total)))
+                })
                 .filter(|&(start, end)| start < end)
                 .collect()
         })
@@ -791,18 +853,17 @@ pub fn run(
         .geometry
         .mesh()
         .map_err(|e| geometry_error(settings.geometry.name(), e))?;
-    // With the mixer's quarter-turn mirror symmetry, a position a quarter turn (`q` stored
-    // steps) after a stored one starts from that one's mirror image: each lane (of each shard)
-    // takes the same slice of every quarter turn, so it has solved every position its guesses
-    // come from itself.
-    let mirror = settings.mirror_steps(&mesh);
+    // With the mixer's symmetries, a position starts from the image of another (`Images`):
+    // each lane (of each shard) takes the same slice of every quarter turn, so it has solved
+    // every position its guesses come from itself.
+    let images = settings.images(&mesh);
     let shard = options.shard.map(|s| (s.index, s.count));
     let have_parts = options.shard.is_some() || store::is_hdf5(&layout_path);
     // Each lane's blocks, in the order it solves them; each continues after the contiguous run
     // of complete parts from its start.
     let lane_blocks: Vec<Vec<(usize, usize, usize)>> = lane_blocks(
         stored_total,
-        mirror.as_ref().map(|m| m.1),
+        images.as_ref().map(|m| (m.quarter, m.reflection.is_some())),
         shard,
         settings.lanes,
     )
@@ -900,18 +961,15 @@ pub fn run(
         bar.set_position(*count as u64);
         Ok(())
     };
-    // The mirror image of the stored position `q` steps before, if there is one.
+    // The image of the stored position the guess comes from, if there is one.
     let guess = |s: usize| -> Result<Option<State>> {
-        let Some((m, q)) = &mirror else {
+        let Some((images, source)) = images.as_ref().and_then(|m| Some((m, m.source(s)?))) else {
             return Ok(None);
         };
-        if s < *q {
-            return Ok(None);
-        }
-        let path = part_path(&parts, s - q);
+        let path = part_path(&parts, source);
         let state = read_cell_state(&store::open(&path)?.group("step")?)
             .with_context(|| format!("reading {}", path.display()))?;
-        Ok(Some(m.state(&state)))
+        Ok(Some(images.image(s, &state)))
     };
     // A lane solves its blocks one after the other, each warm-started along itself.
     let solve_lane = |blocks: &[(usize, usize, usize)]| -> Result<()> {
@@ -1091,7 +1149,7 @@ impl Progress for BarProgress<'_> {
 
 #[cfg(test)]
 mod tests {
-    use super::lane_blocks;
+    use super::{image_source, lane_blocks};
 
     #[test]
     fn without_a_period_each_lane_takes_one_contiguous_block() {
@@ -1113,36 +1171,68 @@ mod tests {
     }
 
     #[test]
-    fn with_a_period_a_lane_solves_the_position_a_period_before_each_of_its_own() {
-        for (total, period, shards, lanes) in [(999, 500, 1, 2), (14, 10, 1, 2), (50, 25, 3, 2)] {
+    fn a_lane_solves_the_source_of_each_of_its_guesses_before_it() {
+        for (total, quarter, reflect, shards, lanes) in [
+            (999, 500, false, 1, 2),
+            (999, 500, true, 1, 2),
+            (1000, 500, true, 3, 2),
+            (14, 10, false, 1, 2),
+            (14, 10, true, 1, 2),
+            (50, 25, true, 3, 2),
+            (50, 25, false, 3, 2),
+            (7, 10, true, 1, 3),
+        ] {
+            let case = format!("{total} positions, quarter {quarter}, reflect {reflect}");
+            // (shard, lane, order within the lane) of each position.
             let mut owner = vec![None; total];
             for k in 0..shards {
                 let shard = (shards > 1).then_some((k, shards));
-                for (l, blocks) in lane_blocks(total, Some(period), shard, lanes)
+                for (l, blocks) in lane_blocks(total, Some((quarter, reflect)), shard, lanes)
                     .iter()
                     .enumerate()
                 {
-                    let mut last = None;
+                    let mut order = 0;
                     for &(start, end) in blocks {
-                        assert!(last.is_none_or(|e| e <= start), "blocks in order");
-                        last = Some(end);
-                        for s in start..end {
-                            assert!(owner[s].is_none(), "position {s} in two lanes");
-                            owner[s] = Some((k, l));
+                        for (s, o) in owner.iter_mut().enumerate().take(end).skip(start) {
+                            assert!(o.is_none(), "{case}: position {s} in two lanes");
+                            *o = Some((k, l, order));
+                            order += 1;
                         }
                     }
                 }
             }
+            let mut solved = 0;
             for s in 0..total {
-                assert!(owner[s].is_some(), "position {s} in no lane");
-                if s >= period {
-                    assert_eq!(owner[s], owner[s - period], "position {s}");
+                let (k, l, order) = owner[s].unwrap_or_else(|| panic!("{case}: {s} in no lane"));
+                match image_source(s, quarter, reflect) {
+                    Some(src) => {
+                        let (ks, ls, os) = owner[src].expect("source in a lane");
+                        assert!(src < total);
+                        assert_eq!((ks, ls), (k, l), "{case}: position {s} from {src}");
+                        assert!(os < order, "{case}: position {s} before its source {src}");
+                    }
+                    None => solved += 1,
                 }
             }
+            // Only the positions of the first quarter turn, or of its first half, start from
+            // their neighbours.
+            let expected = match reflect {
+                true => total.min(quarter / 2 + 1),
+                false => total.min(quarter),
+            };
+            assert_eq!(solved, expected, "{case}");
         }
         assert_eq!(
-            lane_blocks(14, Some(10), None, 2),
+            lane_blocks(14, Some((10, false)), None, 2),
             vec![vec![(0, 5), (10, 14)], vec![(5, 10)]]
+        );
+        // 0 ..= 5 solved, 6 ..= 9 from the reflections of 4 ..= 1, then a quarter turn on.
+        assert_eq!(
+            lane_blocks(14, Some((10, true)), None, 2),
+            vec![
+                vec![(0, 3), (8, 10), (10, 13)],
+                vec![(3, 6), (6, 8), (13, 14)]
+            ]
         );
     }
 }

@@ -11,7 +11,8 @@
 //! - [`quasi_steady`]: one steady Stokes solve per rotor position.
 //! - [`transient`]: time marching on the sliding mesh (BDF2), inertia kept.
 //! - [`window`]: one matrix pattern (and symbolic analysis) for a window of rotor angles.
-//! - [`mirror`]: the mixer's quarter-turn mirror symmetry, as a warm start.
+//! - [`mirror`]: the mixer's quarter-turn mirror and reversed point-reflection symmetries, as
+//!   warm starts.
 
 pub mod anderson;
 pub mod assemble;
@@ -32,7 +33,7 @@ pub(crate) mod vector_state;
 pub mod window;
 
 pub use assemble::State;
-pub use mirror::QuarterTurnMirror;
+pub use mirror::{QuarterTurnMirror, ReversedReflection};
 pub use params::{Factorisation, FlowParams};
 pub use quasi_steady::QuasiSteadySolver;
 pub use solution::{NodeLocation, Solution, TrackingNodes};

@@ -150,15 +150,17 @@ fn the_quick_presets_coarse_sweep_converges_at_every_position() {
     }
 }
 
-/// The quarter-turn mirror as a warm start: the mirror image of the converged flow at t is a
-/// guess for t + a quarter turn from which the solver converges in a few iterations, to the
-/// flow a solve from rest finds there. Meshes without the symmetry get no map.
+/// The quarter-turn mirror and the reversed point reflection as warm starts: the image of the
+/// converged flow at t is a guess for t + a quarter turn (mirror) and for a quarter turn - t
+/// (reflection) from which the solver converges in a few iterations, to the flow a solve from
+/// rest finds there. Meshes without the symmetry get no map.
 #[test]
 #[cfg_attr(debug_assertions, ignore = "heavy: run with --release")]
 fn the_mirrored_flow_a_quarter_turn_later_is_the_flow_there() {
-    use crate::solver::QuarterTurnMirror;
+    use crate::solver::{QuarterTurnMirror, ReversedReflection};
     let mesh = coarse();
     let mirror = QuarterTurnMirror::new(&mesh).expect("the default mixer is symmetric");
+    let reflection = ReversedReflection::new(&mesh).expect("the default mixer is symmetric");
     let params = FlowParams {
         power_law_index: 0.4,
         tolerance: 1e-10,
@@ -167,42 +169,53 @@ fn the_mirrored_flow_a_quarter_turn_later_is_the_flow_there() {
     let t = 0.0123;
     let mut solver = QuasiSteadySolver::new(mesh.clone(), params.clone()).unwrap();
     let now = solver.solve_at_time(t, &NoProgress).unwrap();
-    let angles: Vec<f64> = mesh
-        .zones
-        .iter()
-        .map(|z| z.omega * (t + mirror.quarter))
-        .collect();
-    let guess = mirror.state(&now.state());
-    // The factors of t approximate the matrix of t, not its mirror image: the guessed solve
-    // factorises afresh.
-    let mirrored = solver
-        .solve_from(&angles, Some(guess), &NoProgress)
-        .unwrap();
-    let mut cold = QuasiSteadySolver::new(mesh.clone(), params).unwrap();
-    let direct = cold.solve(&angles, &NoProgress).unwrap();
-    println!(
-        "from the mirror image: {} iterations; from rest: {}",
-        mirrored.info.iterations, direct.info.iterations
-    );
-    assert!(
-        4 * mirrored.info.iterations <= direct.info.iterations,
-        "{} iterations from the mirror image, {} from rest",
-        mirrored.info.iterations,
-        direct.info.iterations
-    );
-    let umax = direct
-        .velocity
-        .iter()
-        .map(|u| u[0].hypot(u[1]))
-        .fold(0.0, f64::max);
-    let du = mirrored
-        .velocity
-        .iter()
-        .zip(&direct.velocity)
-        .map(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1]))
-        .fold(0.0, f64::max);
-    assert!(du < 1e-7 * umax, "velocities differ by {du:e} of {umax:e}");
-    assert!(mirrored.info.mass_imbalance < 1e-12);
+    // (At this tolerance a solve from the exact image still takes 11-14 iterations to see the
+    // change fall below it with fresh factors; at the default 1e-6, 4-5.)
+    for (what, time, guess, fewer) in [
+        ("mirror", t + mirror.quarter, mirror.state(&now.state()), 4),
+        (
+            "reflection",
+            reflection.quarter - t,
+            reflection.state(&now.state()),
+            3,
+        ),
+    ] {
+        let angles: Vec<f64> = mesh.zones.iter().map(|z| z.omega * time).collect();
+        // The factors of t approximate the matrix of t, not its image: the guessed solve
+        // factorises afresh.
+        solver.reset();
+        let image = solver
+            .solve_from(&angles, Some(guess), &NoProgress)
+            .unwrap();
+        let mut cold = QuasiSteadySolver::new(mesh.clone(), params.clone()).unwrap();
+        let direct = cold.solve(&angles, &NoProgress).unwrap();
+        println!(
+            "from the {what} image: {} iterations; from rest: {}",
+            image.info.iterations, direct.info.iterations
+        );
+        assert!(
+            fewer * image.info.iterations <= direct.info.iterations,
+            "{} iterations from the {what} image, {} from rest",
+            image.info.iterations,
+            direct.info.iterations
+        );
+        let umax = direct
+            .velocity
+            .iter()
+            .map(|u| u[0].hypot(u[1]))
+            .fold(0.0, f64::max);
+        let du = image
+            .velocity
+            .iter()
+            .zip(&direct.velocity)
+            .map(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1]))
+            .fold(0.0, f64::max);
+        assert!(
+            du < 1e-7 * umax,
+            "{what}: velocities differ by {du:e} of {umax:e}"
+        );
+        assert!(image.info.mass_imbalance < 1e-12);
+    }
     // No map without the symmetry: tip angles summing to 80 degrees, unequal speeds.
     for g in [
         MixerGeometry {
@@ -216,6 +229,19 @@ fn the_mirrored_flow_a_quarter_turn_later_is_the_flow_there() {
             ..Default::default()
         },
     ] {
-        assert!(QuarterTurnMirror::new(&g.mesh().unwrap()).is_none());
+        let m = g.mesh().unwrap();
+        assert!(QuarterTurnMirror::new(&m).is_none());
+        assert!(ReversedReflection::new(&m).is_none());
     }
+    // Tips at 10 and 80 degrees: mirror images of each other (x -> -x), but not each other's
+    // point reflection a quarter turn apart.
+    let m = MixerGeometry {
+        resolution: 0.5,
+        left_tip_angle: 10f64.to_radians(),
+        right_tip_angle: 80f64.to_radians(),
+        ..Default::default()
+    }
+    .mesh()
+    .unwrap();
+    assert!(ReversedReflection::new(&m).is_none());
 }
