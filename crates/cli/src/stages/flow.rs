@@ -1029,7 +1029,7 @@ pub fn run(
     let written = *written.lock().unwrap_or_else(|e| e.into_inner());
     result.with_context(|| {
         format!(
-            "{written} of the {run_total} positions of this run are kept in {} (rerun with \
+            "{written} of {run_total} stored steps of this run are kept in {} (rerun with \
              --resume to continue)",
             parts.display()
         )
