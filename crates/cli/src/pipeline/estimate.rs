@@ -146,7 +146,7 @@ fn flow_cost(case: &Case, indices: &[f64]) -> Result<StageCost> {
     let target_mesh = settings.geometry.mesh()?;
     let cells = target_mesh.n_cells();
     let images = settings.images(&target_mesh);
-    let quarter = images.as_ref().map(|m| m.quarter);
+    let period = images.as_ref().map(crate::stages::flow::Images::period);
     drop(target_mesh);
     // With lanes, each block of positions runs on its share of a node's threads: calibrate on
     // that many.
@@ -155,7 +155,7 @@ fn flow_cost(case: &Case, indices: &[f64]) -> Result<StageCost> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()?;
-    let small = pool.install(|| time_positions(&settings, &quick(1.0), quarter.is_some()))?;
+    let small = pool.install(|| time_positions(&settings, &quick(1.0), images.is_some()))?;
     let large = pool.install(|| time_positions(&settings, &quick(2.12), false))?;
     let (w1, n1) = (small.warm, small.cells);
     let exponent = ((large.warm / w1).ln() / (large.cells as f64 / n1 as f64).ln()).clamp(0.8, 2.0);
@@ -166,14 +166,13 @@ fn flow_cost(case: &Case, indices: &[f64]) -> Result<StageCost> {
     let positions = settings.stored_steps().len();
     let (first_mirrored, mirrored) = small.mirrored.unwrap_or((small.cold, w1));
     let mut one = Vec::with_capacity(positions);
-    let period = images.as_ref().map(|m| (m.quarter, m.reflection.is_some()));
     for blocks in crate::stages::flow::lane_blocks(positions, period, None, lanes) {
         for (start, end) in blocks {
-            let past_quarter = images.as_ref().is_some_and(|m| m.source(start).is_some())
+            let guessed = images.as_ref().is_some_and(|m| m.source(start).is_some())
                 && small.mirrored.is_some();
             one.extend((start..end).map(|s| {
                 scale
-                    * match (past_quarter, s == start) {
+                    * match (guessed, s == start) {
                         (false, true) => small.cold,
                         (false, false) => w1,
                         (true, true) => first_mirrored,
@@ -183,11 +182,11 @@ fn flow_cost(case: &Case, indices: &[f64]) -> Result<StageCost> {
         }
     }
     let tasks = one.repeat(indices.len());
-    let mirror_basis = match (quarter, small.mirrored) {
-        (Some(q), Some((f, l))) => format!(
+    let mirror_basis = match (period, small.mirrored) {
+        (Some((q, reflect)), Some((f, l))) => format!(
             "; from mirror images past the first {} ({q} positions a quarter turn): {f:.2} \
              s the first of a block, {l:.2} s later ones",
-            if period.is_some_and(|p| p.1) {
+            if reflect {
                 "eighth turn (with point reflections)"
             } else {
                 "quarter turn"

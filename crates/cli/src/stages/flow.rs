@@ -412,6 +412,12 @@ impl Images {
         image_source(s, self.quarter, self.reflection.is_some())
     }
 
+    /// `(quarter, whether the reflection is used)`: the layout of the positions, for
+    /// [`lane_blocks`].
+    pub fn period(&self) -> (usize, bool) {
+        (self.quarter, self.reflection.is_some())
+    }
+
     /// The guess for `s` from `state`, the flow at [`source`](Self::source)`(s)`.
     pub fn image(&self, s: usize, state: &State) -> State {
         match &self.reflection {
@@ -863,7 +869,7 @@ pub fn run(
     // of complete parts from its start.
     let lane_blocks: Vec<Vec<(usize, usize, usize)>> = lane_blocks(
         stored_total,
-        images.as_ref().map(|m| (m.quarter, m.reflection.is_some())),
+        images.as_ref().map(Images::period),
         shard,
         settings.lanes,
     )

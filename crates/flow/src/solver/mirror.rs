@@ -39,15 +39,7 @@ impl QuarterTurnMirror {
     /// the velocity's x component changes sign, and the pressure is shifted so that cell 0,
     /// where a closed domain's pressure is pinned, keeps the value it had.
     pub fn state(&self, state: &State) -> State {
-        let n = self.cell.len();
-        let mut out = State::zeros(n);
-        for (c, &q) in self.cell.iter().enumerate() {
-            out.u[q] = [-state.u[c][0], state.u[c][1]];
-            out.p[q] = state.p[c];
-        }
-        let shift = state.p[0] - out.p[0];
-        out.p.iter_mut().for_each(|p| *p += shift);
-        out
+        image_state(&self.cell, state, |u| [-u[0], u[1]], 1.0)
     }
 }
 
@@ -84,16 +76,27 @@ impl ReversedReflection {
     /// kept (reflected and reversed), the pressure reversed and shifted so that cell 0 keeps
     /// the value it had.
     pub fn state(&self, state: &State) -> State {
-        let n = self.cell.len();
-        let mut out = State::zeros(n);
-        for (c, &q) in self.cell.iter().enumerate() {
-            out.u[q] = state.u[c];
-            out.p[q] = -state.p[c];
-        }
-        let shift = state.p[0] - out.p[0];
-        out.p.iter_mut().for_each(|p| *p += shift);
-        out
+        image_state(&self.cell, state, |u| u, -1.0)
     }
+}
+
+/// `state` moved onto the image cells `cell`, each velocity through `velocity`, each pressure
+/// times `pressure`, then shifted so that cell 0, where a closed domain's pressure is pinned,
+/// keeps the value it had.
+fn image_state(
+    cell: &[usize],
+    state: &State,
+    velocity: impl Fn(Point) -> Point,
+    pressure: f64,
+) -> State {
+    let mut out = State::zeros(cell.len());
+    for (c, &q) in cell.iter().enumerate() {
+        out.u[q] = velocity(state.u[c]);
+        out.p[q] = pressure * state.p[c];
+    }
+    let shift = state.p[0] - out.p[0];
+    out.p.iter_mut().for_each(|p| *p += shift);
+    out
 }
 
 /// A quarter turn of `mesh`'s rotors, s, if it has three zones: a stator and two rotors turning
