@@ -500,8 +500,9 @@ fn mirrored_positions_give_the_file_solved_without_them() {
     // reversed point reflections of 4 ..= 1, 10 ..= 13 from the mirror images of 0 ..= 3.
     assert_eq!(a[..6], b[..6], "the first eighth of a turn is solved alike");
     let (sa, sb): (usize, usize) = (a[6..].iter().sum(), b[6..].iter().sum());
+    // (About a tenth; a third while a guess's pressure level was not that of the solver.)
     assert!(
-        2 * sb < sa,
+        5 * sb < sa,
         "positions from images took {sb} iterations, solved ones {sa}"
     );
     // Two lanes, each with the same slice of both quarter turns.
@@ -533,8 +534,9 @@ fn mirrored_positions_give_the_file_solved_without_them() {
     }
     assert_eq!(run_case(&with, &sharded, true, None).unwrap(), 14);
     let sc: usize = iterations(&sharded)[6..].iter().sum();
+    println!("the shards' positions from images: {sc} iterations");
     assert!(
-        2 * sc < sa,
+        5 * sc < sa,
         "the shards' positions from images took {sc} iterations, solved ones {sa}"
     );
     assert_files_agree(&plain, &sharded, 14, "mirrored, two shards");

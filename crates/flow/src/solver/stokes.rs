@@ -211,6 +211,13 @@ pub fn solve_pose(
     let symbolic_seconds_before = solver.symbolic_total_seconds;
     let mut info = SolveInfo::default();
     let mut x = initial;
+    if let Some(r) = pin {
+        // A closed domain's pressure is fixed only up to a constant, which the pin sets: a
+        // guess at another level (a `Solution`'s pressure has zero mean) is shifted whole,
+        // instead of gaining a spike at the pinned cell that the first iterations must undo.
+        let level = x.p[r];
+        x.p.iter_mut().for_each(|p| *p -= level);
+    }
     let mut lagged = Lagged::default();
     let mut sys = System::default();
     let mut y = State::zeros(n);

@@ -150,6 +150,60 @@ fn the_quick_presets_coarse_sweep_converges_at_every_position() {
     }
 }
 
+/// A closed mixer's pressure is fixed up to a constant: a guess is as good at any pressure
+/// level. Started from its own converged solution (whose pressure has zero mean, not the
+/// solver's pinned level), with or without a constant added, a position converges at once to
+/// the same bits; before the guess was shifted whole, its pinned cell kept a spike that cost
+/// every solve from an image 3-30 extra iterations.
+#[test]
+#[cfg_attr(debug_assertions, ignore = "heavy: run with --release")]
+fn a_guess_is_as_good_at_any_pressure_level() {
+    let mesh = coarse();
+    let params = FlowParams {
+        power_law_index: 0.4,
+        tolerance: 1e-10,
+        ..Default::default()
+    };
+    let angles = [0.0, 0.1, -0.1];
+    let mut solver = QuasiSteadySolver::new(mesh.clone(), params).unwrap();
+    let first = solver.solve(&angles, &NoProgress).unwrap();
+    let mut again = Vec::new();
+    for shift in [0.0, 1234.5] {
+        let mut guess = first.state();
+        guess.p.iter_mut().for_each(|p| *p += shift);
+        solver.reset();
+        let sol = solver
+            .solve_from(&angles, Some(guess), &NoProgress)
+            .unwrap();
+        println!(
+            "from the solution + {shift} Pa: {} iterations (change {:.1e}); from rest {}",
+            sol.info.iterations, sol.info.change, first.info.iterations
+        );
+        again.push(sol);
+    }
+    assert!(
+        again[0].info.iterations <= 4,
+        "{} iterations from the converged flow",
+        again[0].info.iterations
+    );
+    assert_eq!(again[0].info.iterations, again[1].info.iterations);
+    let du = again[0]
+        .velocity
+        .iter()
+        .zip(&again[1].velocity)
+        .map(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1]))
+        .fold(0.0, f64::max);
+    let umax = first
+        .velocity
+        .iter()
+        .map(|u| u[0].hypot(u[1]))
+        .fold(0.0, f64::max);
+    assert!(
+        du <= 1e-12 * umax,
+        "velocities differ by {du:e} of {umax:e}"
+    );
+}
+
 /// The quarter-turn mirror and the reversed point reflection as warm starts: the image of the
 /// converged flow at t is a guess for t + a quarter turn (mirror) and for a quarter turn - t
 /// (reflection) from which the solver converges in a few iterations, to the flow a solve from
@@ -169,15 +223,15 @@ fn the_mirrored_flow_a_quarter_turn_later_is_the_flow_there() {
     let t = 0.0123;
     let mut solver = QuasiSteadySolver::new(mesh.clone(), params.clone()).unwrap();
     let now = solver.solve_at_time(t, &NoProgress).unwrap();
-    // (At this tolerance a solve from the exact image still takes 11-14 iterations to see the
-    // change fall below it with fresh factors; at the default 1e-6, 4-5.)
+    // (At this tolerance a solve from the exact image takes 4 iterations with fresh factors;
+    // 11 and 14 while the image's pinned pressure was not shifted to the solver's level.)
     for (what, time, guess, fewer) in [
-        ("mirror", t + mirror.quarter, mirror.state(&now.state()), 4),
+        ("mirror", t + mirror.quarter, mirror.state(&now.state()), 8),
         (
             "reflection",
             reflection.quarter - t,
             reflection.state(&now.state()),
-            3,
+            8,
         ),
     ] {
         let angles: Vec<f64> = mesh.zones.iter().map(|z| z.omega * time).collect();
