@@ -957,7 +957,7 @@ pub fn run(
         }
         let rec = StepRecord::from_solution(s.step, s.time, &mesh, &m, s.solution)?;
         store::write_atomically(&part_path(&parts, s.stored), "flow-part", "", |f| {
-            write_step(f, "step", &rec, &stored_mesh, false)?;
+            write_step(f, "step", &rec, &stored_mesh, settings.single_precision)?;
             if let Some((cur, prev)) = s.restart {
                 write_restart(f, cur, prev)?;
             }
