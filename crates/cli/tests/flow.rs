@@ -468,7 +468,7 @@ fn mixer_lanes_give_the_one_lane_file() {
 /// (`flow.mirror`, the default: reversed point reflections, then mirror images a quarter turn
 /// on): on a coarse mixer with positions 9 degrees apart (a quarter turn is 10 of them) the
 /// file agrees with the one solved without them to the Picard tolerance, in one lane, two
-/// lanes, two shards and single precision (`f32` parts), the positions from images take a fraction of the iterations, and a
+/// lanes, two shards and single precision, the positions from images take a fraction of the iterations, and a
 /// run killed among the mirrored positions and resumed gives the same file. Release only.
 #[test]
 #[cfg_attr(debug_assertions, ignore)]
@@ -515,7 +515,7 @@ fn mirrored_positions_give_the_file_solved_without_them() {
     )
     .unwrap();
     assert_files_agree(&plain, &two, 14, "mirrored, two lanes");
-    // In single precision the parts are `f32` too, and the images start from them.
+    // In single precision the file is `f32`, the parts stay `f64` (the images start from them).
     let single = dir.path().join("single.h5");
     let toml_single = toml(true, 1).replace("[flow]\n", "[flow]\nsingle_precision = true\n");
     run_case(
@@ -527,12 +527,10 @@ fn mirrored_positions_give_the_file_solved_without_them() {
     .unwrap();
     assert_files_agree(&plain, &single, 14, "mirrored, single precision");
     let ss: usize = iterations(&single)[6..].iter().sum();
-    println!("positions from f32 images: {ss} iterations");
-    // (Rounded to `f32`, an image is a guess good to about 1e-7: at this test's tolerance,
-    // 1e-12, it saves less than one in `f64`; at the default 1e-6 as much.)
+    println!("positions from images, single precision: {ss} iterations");
     assert!(
-        2 * ss < sa,
-        "positions from f32 images took {ss} iterations, solved ones {sa}"
+        5 * ss < sa,
+        "positions from images took {ss} iterations in single precision, solved ones {sa}"
     );
     let killed = dir.path().join("killed.h5");
     assert!(run_case(&with, &killed, false, Some(12)).is_err());

@@ -33,6 +33,11 @@ use crate::store::flow::{
 };
 use crate::store::{self, write_attr, write_str_attr};
 
+mod schedule;
+
+pub(crate) use schedule::lane_blocks;
+use schedule::{Next, Schedule};
+
 /// Which geometry, with its checked parameters.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Geometry {
@@ -545,24 +550,7 @@ pub fn solve_guessed(
                 .map_err(|e| InputError::new(format!("flow: {e}")))?;
             let end = from.stored_end.unwrap_or(stored.len()).min(stored.len());
             for (s, &k) in stored.iter().enumerate().take(end).skip(from.stored_done) {
-                let t = k as f64 * dt;
-                let sol = match guess(s)? {
-                    Some(g) => {
-                        let angles: Vec<f64> =
-                            solver.mesh().zones.iter().map(|z| z.omega * t).collect();
-                        solver.solve_from(&angles, Some(g), progress)
-                    }
-                    None => solver.solve_at_time(t, progress),
-                }
-                .map_err(|e| solve_error(e, k, t))?;
-                check_finite(&sol, k, t)?;
-                sink(SolvedStep {
-                    stored: s,
-                    step: k,
-                    time: t,
-                    solution: &sol,
-                    restart: None,
-                })?;
+                solve_position(&mut solver, s, k, dt, progress, guess, &mut sink)?;
             }
         }
         Mode::Transient => {
@@ -614,6 +602,37 @@ pub fn solve_guessed(
         }
     }
     Ok(())
+}
+
+/// Solves stored quasi-steady position `s` (solver step `k`, steps `dt` apart) with `solver`,
+/// from `guess`'s image when it gives one, else from the solver's own guess, and hands it to
+/// `sink`.
+fn solve_position(
+    solver: &mut QuasiSteadySolver,
+    s: usize,
+    k: usize,
+    dt: f64,
+    progress: &dyn Progress,
+    guess: &Guess,
+    sink: &mut impl FnMut(SolvedStep) -> Result<()>,
+) -> Result<()> {
+    let t = k as f64 * dt;
+    let sol = match guess(s)? {
+        Some(g) => {
+            let angles: Vec<f64> = solver.mesh().zones.iter().map(|z| z.omega * t).collect();
+            solver.solve_from(&angles, Some(g), progress)
+        }
+        None => solver.solve_at_time(t, progress),
+    }
+    .map_err(|e| solve_error(e, k, t))?;
+    check_finite(&sol, k, t)?;
+    sink(SolvedStep {
+        stored: s,
+        step: k,
+        time: t,
+        solution: &sol,
+        restart: None,
+    })
 }
 
 /// Volume-weighted CDFs accumulated over cells and stored steps.
@@ -726,56 +745,19 @@ fn part_path(parts: &Path, s: usize) -> PathBuf {
     parts.join(format!("step_{}.h5", step_name(s)))
 }
 
+/// Whether the part of stored step `s` is complete.
+fn part_complete(parts: &Path, s: usize) -> bool {
+    let path = part_path(parts, s);
+    store::is_hdf5(&path) && hdf5::File::open(path).is_ok()
+}
+
 /// The end of the contiguous run of complete parts from stored step `from`.
 fn complete_parts_from(parts: &Path, from: usize) -> usize {
     let mut s = from;
-    while store::is_hdf5(&part_path(parts, s)) && hdf5::File::open(part_path(parts, s)).is_ok() {
+    while part_complete(parts, s) {
         s += 1;
     }
     s
-}
-
-/// The blocks of stored positions (`start..end`) each lane solves, in order, for `total`
-/// positions, `lanes` lanes (at least one) and, with `--shard`, shard `(index, count)`.
-///
-/// With `images = (quarter, reflect)` (see [`Images`]) the positions repeat every quarter turn;
-/// the positions of a quarter turn solved from their neighbours are all of them, or with
-/// `reflect` those up to its middle, the others starting from their reflections. A shard takes
-/// the same contiguous slice of those, each of its lanes the same part of that slice, and a
-/// lane solves its part, then the reflections of its part, in every quarter turn in order: so
-/// it has solved the source of each of its guesses itself, earlier. Without images this is one
-/// contiguous block per lane.
-pub(crate) fn lane_blocks(
-    total: usize,
-    images: Option<(usize, bool)>,
-    shard: Option<(usize, usize)>,
-    lanes: usize,
-) -> Vec<Vec<(usize, usize)>> {
-    let (period, reflect) = images.unwrap_or((total, false));
-    let period = period.max(1);
-    let own = if reflect { period / 2 + 1 } else { period };
-    let (index, count) = shard.unwrap_or((0, 1));
-    let (a, b) = (index * own / count, (index + 1) * own / count);
-    let lanes = lanes.clamp(1, (b - a).max(1));
-    (0..lanes)
-        .map(|l| {
-            let (la, lb) = (a + l * (b - a) / lanes, a + (l + 1) * (b - a) / lanes);
-            let mut slice = vec![(la, lb)];
-            // The reflections `period - r` of its `r` in `1 .. period / 2` (exclusive).
-            let (lo, hi) = (la.max(1), lb.min(period.div_ceil(2)));
-            if reflect && lo < hi {
-                slice.push((period - hi + 1, period - lo + 1));
-            }
-            (0..total.div_ceil(period))
-                .flat_map(|p| {
-                    slice
-                        .iter()
-                        .map(move |&(x, y)| (p * period + x, (p * period + y).min(total)))
-                })
-                .filter(|&(start, end)| start < end)
-                .collect()
-        })
-        .collect()
 }
 
 /// The error a flow lane stops with when another lane has failed.
@@ -865,31 +847,39 @@ pub fn run(
     let images = settings.images(&mesh);
     let shard = options.shard.map(|s| (s.index, s.count));
     let have_parts = options.shard.is_some() || store::is_hdf5(&layout_path);
-    // Each lane's blocks, in the order it solves them; each continues after the contiguous run
-    // of complete parts from its start.
-    let lane_blocks: Vec<Vec<(usize, usize, usize)>> = lane_blocks(
+    // Each lane's blocks, in the order it solves them. A transient run continues after the
+    // contiguous run of complete parts (it restarts from the last); a quasi-steady one skips
+    // every complete part (a lane may have taken the upper half of another's block).
+    let blocks = lane_blocks(
         stored_total,
         images.as_ref().map(Images::period),
         shard,
         settings.lanes,
-    )
-    .into_iter()
-    .map(|blocks| {
-        blocks
-            .into_iter()
-            .map(|(start, end)| {
-                let done = if have_parts {
-                    complete_parts_from(&parts, start).min(end)
-                } else {
-                    start
-                };
-                (start, done, end)
-            })
-            .collect()
-    })
-    .collect();
-    let run_total: usize = lane_blocks.iter().flatten().map(|&(s, _, e)| e - s).sum();
-    let done: usize = lane_blocks.iter().flatten().map(|&(s, d, _)| d - s).sum();
+    );
+    let mut complete = vec![false; stored_total];
+    if have_parts {
+        match settings.mode {
+            Mode::Transient => complete[..complete_parts_from(&parts, 0).min(stored_total)]
+                .iter_mut()
+                .for_each(|c| *c = true),
+            Mode::QuasiSteady => {
+                for s in blocks.iter().flatten().flat_map(|&(s, e)| s..e) {
+                    complete[s] = part_complete(&parts, s);
+                }
+            }
+        }
+    }
+    let run_total: usize = blocks.iter().flatten().map(|&(s, e)| e - s).sum();
+    let done: usize = blocks
+        .iter()
+        .flatten()
+        .flat_map(|&(s, e)| s..e)
+        .filter(|&s| complete[s])
+        .count();
+    let sources: Vec<Option<usize>> = (0..stored_total)
+        .map(|s| images.as_ref().and_then(|m| m.source(s)))
+        .collect();
+    let schedule = Schedule::new(&blocks, complete, sources);
     let stored_mesh = StoredMesh::from_mesh(&mesh);
     let cells = mesh.n_cells();
     let restart = if done > 0 && settings.mode == Mode::Transient {
@@ -906,11 +896,9 @@ pub fn run(
     // last bits depend on the angle they were turned from. They come from the first position
     // of the first lane's first block with work (its first solve); the other lanes wait for it.
     let layout_exists = store::is_hdf5(&layout_path);
-    let first_stored = lane_blocks
-        .iter()
-        .flatten()
-        .find(|&&(_, d, e)| d < e)
-        .map_or(0, |&(_, d, _)| d);
+    let first_stored = schedule.first().unwrap_or(0);
+    let schedule = Mutex::new(schedule);
+    let stored_now = Condvar::new();
     let map: Mutex<Option<Arc<TrackingMap>>> = Mutex::new(None);
     let map_ready = Condvar::new();
     // Parts are written one at a time (the HDF5 library is serialised anyway), so a stop after
@@ -957,7 +945,7 @@ pub fn run(
         }
         let rec = StepRecord::from_solution(s.step, s.time, &mesh, &m, s.solution)?;
         store::write_atomically(&part_path(&parts, s.stored), "flow-part", "", |f| {
-            write_step(f, "step", &rec, &stored_mesh, settings.single_precision)?;
+            write_step(f, "step", &rec, &stored_mesh, false)?;
             if let Some((cur, prev)) = s.restart {
                 write_restart(f, cur, prev)?;
             }
@@ -965,6 +953,12 @@ pub fn run(
         })?;
         *count += 1;
         bar.set_position(*count as u64);
+        drop(count);
+        schedule
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .store(s.stored);
+        stored_now.notify_all();
         Ok(())
     };
     // The image of the stored position the guess comes from, if there is one.
@@ -977,44 +971,80 @@ pub fn run(
             .with_context(|| format!("reading {}", path.display()))?;
         Ok(Some(images.image(s, &state)))
     };
-    // A lane solves its blocks one after the other, each warm-started along itself.
-    let solve_lane = |blocks: &[(usize, usize, usize)]| -> Result<()> {
-        let r = blocks
-            .iter()
-            .filter(|&&(_, done, end)| done < end)
-            .try_for_each(|&(_, done, end)| {
-                let from = ResumeFrom {
-                    stored_done: done,
-                    restart: restart.clone(),
-                    stored_end: Some(end),
-                };
-                solve_guessed(&settings, mesh.clone(), from, progress, &guess, &sink)
-            });
-        if r.is_err() {
-            failed.store(true, Ordering::SeqCst);
-            // Wake the lanes waiting for a layout this lane will not make.
-            let _slot = map.lock().unwrap_or_else(|e| e.into_inner());
-            map_ready.notify_all();
+    // Stops the other lanes after a failure: those waiting for a layout or a source wake.
+    let stop_others = || {
+        failed.store(true, Ordering::SeqCst);
+        drop(map.lock().unwrap_or_else(|e| e.into_inner()));
+        map_ready.notify_all();
+        drop(schedule.lock().unwrap_or_else(|e| e.into_inner()));
+        stored_now.notify_all();
+    };
+    // A quasi-steady lane takes its positions from the schedule, one solver warm-started along
+    // each run of consecutive positions.
+    let solve_lane = |lane: usize| -> Result<()> {
+        let mut solver = QuasiSteadySolver::new(mesh.clone(), settings.params.clone())
+            .map_err(|e| InputError::new(format!("flow: {e}")))?;
+        let steps = settings.stored_steps();
+        let mut last: Option<usize> = None;
+        loop {
+            let s = {
+                let mut work = schedule.lock().unwrap_or_else(|e| e.into_inner());
+                loop {
+                    if failed.load(Ordering::SeqCst) {
+                        return Err(LaneStopped.into());
+                    }
+                    match work.next(lane) {
+                        Next::Solve(s) => break s,
+                        Next::Done => return Ok(()),
+                        Next::Wait => {
+                            work = stored_now.wait(work).unwrap_or_else(|e| e.into_inner());
+                        }
+                    }
+                }
+            };
+            if last.is_some_and(|l| l + 1 != s) {
+                solver.reset();
+            }
+            last = Some(s);
+            solve_position(
+                &mut solver,
+                s,
+                steps[s],
+                settings.dt,
+                progress,
+                &guess,
+                &mut |step| sink(step),
+            )?;
         }
-        r
     };
     let run_lanes = || -> Result<()> {
-        let lanes = lane_blocks.len();
+        if settings.mode == Mode::Transient {
+            let from = ResumeFrom {
+                stored_done: done,
+                restart: restart.clone(),
+                stored_end: None,
+            };
+            return solve(&settings, mesh.clone(), from, progress, &sink);
+        }
+        let lanes = blocks.len();
         if lanes == 1 {
-            return solve_lane(&lane_blocks[0]);
+            return solve_lane(0);
         }
         // Each lane gets its share of the threads (the solve's bits do not depend on them).
         let threads = (rayon::current_num_threads() / lanes).max(1);
         let results: Vec<Result<()>> = std::thread::scope(|scope| {
-            let handles: Vec<_> = lane_blocks
-                .iter()
-                .map(|blocks| {
-                    scope.spawn(|| {
-                        rayon::ThreadPoolBuilder::new()
+            let handles: Vec<_> = (0..lanes)
+                .map(|lane| {
+                    scope.spawn(move || {
+                        let r = rayon::ThreadPoolBuilder::new()
                             .num_threads(threads)
                             .build()
-                            .context("cannot start a flow lane's threads")?
-                            .install(|| solve_lane(blocks))
+                            .context("cannot start a flow lane's threads")
+                            .and_then(|pool| pool.install(|| solve_lane(lane)));
+                        if r.is_err() {
+                            stop_others();
+                        }
+                        r
                     })
                 })
                 .collect();
@@ -1150,95 +1180,5 @@ impl Progress for BarProgress<'_> {
                 "solve {step}: Picard {iteration}, change {change:.1e}"
             ));
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::{image_source, lane_blocks};
-
-    #[test]
-    fn without_a_period_each_lane_takes_one_contiguous_block() {
-        assert_eq!(lane_blocks(10, None, None, 1), vec![vec![(0, 10)]]);
-        assert_eq!(
-            lane_blocks(10, None, None, 3),
-            vec![vec![(0, 3)], vec![(3, 6)], vec![(6, 10)]]
-        );
-        // Shards split the positions first, then their lanes.
-        assert_eq!(
-            lane_blocks(10, None, Some((1, 2)), 2),
-            vec![vec![(5, 7)], vec![(7, 10)]]
-        );
-        // Never more lanes than positions.
-        assert_eq!(
-            lane_blocks(2, None, None, 8),
-            vec![vec![(0, 1)], vec![(1, 2)]]
-        );
-    }
-
-    #[test]
-    fn a_lane_solves_the_source_of_each_of_its_guesses_before_it() {
-        for (total, quarter, reflect, shards, lanes) in [
-            (999, 500, false, 1, 2),
-            (999, 500, true, 1, 2),
-            (1000, 500, true, 3, 2),
-            (14, 10, false, 1, 2),
-            (14, 10, true, 1, 2),
-            (50, 25, true, 3, 2),
-            (50, 25, false, 3, 2),
-            (7, 10, true, 1, 3),
-        ] {
-            let case = format!("{total} positions, quarter {quarter}, reflect {reflect}");
-            // (shard, lane, order within the lane) of each position.
-            let mut owner = vec![None; total];
-            for k in 0..shards {
-                let shard = (shards > 1).then_some((k, shards));
-                for (l, blocks) in lane_blocks(total, Some((quarter, reflect)), shard, lanes)
-                    .iter()
-                    .enumerate()
-                {
-                    let mut order = 0;
-                    for &(start, end) in blocks {
-                        for (s, o) in owner.iter_mut().enumerate().take(end).skip(start) {
-                            assert!(o.is_none(), "{case}: position {s} in two lanes");
-                            *o = Some((k, l, order));
-                            order += 1;
-                        }
-                    }
-                }
-            }
-            let mut solved = 0;
-            for s in 0..total {
-                let (k, l, order) = owner[s].unwrap_or_else(|| panic!("{case}: {s} in no lane"));
-                match image_source(s, quarter, reflect) {
-                    Some(src) => {
-                        let (ks, ls, os) = owner[src].expect("source in a lane");
-                        assert!(src < total);
-                        assert_eq!((ks, ls), (k, l), "{case}: position {s} from {src}");
-                        assert!(os < order, "{case}: position {s} before its source {src}");
-                    }
-                    None => solved += 1,
-                }
-            }
-            // Only the positions of the first quarter turn, or of its first half, start from
-            // their neighbours.
-            let expected = match reflect {
-                true => total.min(quarter / 2 + 1),
-                false => total.min(quarter),
-            };
-            assert_eq!(solved, expected, "{case}");
-        }
-        assert_eq!(
-            lane_blocks(14, Some((10, false)), None, 2),
-            vec![vec![(0, 5), (10, 14)], vec![(5, 10)]]
-        );
-        // 0 ..= 5 solved, 6 ..= 9 from the reflections of 4 ..= 1, then a quarter turn on.
-        assert_eq!(
-            lane_blocks(14, Some((10, true)), None, 2),
-            vec![
-                vec![(0, 3), (8, 10), (10, 13)],
-                vec![(3, 6), (6, 8), (13, 14)]
-            ]
-        );
     }
 }
