@@ -84,7 +84,7 @@ struct PositionTimes {
 }
 
 /// Times a cold position, two warm ones and, with `mirror`, two from their mirror images (as
-/// the flow stage solves them, `solve_guessed`) on `geometry`.
+/// the flow stage solves them) on `geometry`.
 fn time_positions(
     settings: &FlowSettings,
     geometry: &Geometry,

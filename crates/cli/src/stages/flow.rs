@@ -517,29 +517,17 @@ fn check_finite(sol: &Solution, step: usize, time: f64) -> Result<()> {
     Ok(())
 }
 
+/// A guess for a stored quasi-steady position (by index), or `None` for the solver's own.
+pub type Guess<'a> = dyn Fn(usize) -> Result<Option<State>> + Sync + 'a;
+
 /// Solves the stored steps from `from` on, handing each to `sink`; `progress` sees every Picard
-/// iteration.
+/// iteration. (The flow stage's quasi-steady lanes take their positions, and their guesses from
+/// images, through a shared schedule instead; see [`run`].)
 pub fn solve(
     settings: &FlowSettings,
     mesh: Mesh,
     from: ResumeFrom,
     progress: &dyn Progress,
-    sink: impl FnMut(SolvedStep) -> Result<()>,
-) -> Result<()> {
-    solve_guessed(settings, mesh, from, progress, &|_| Ok(None), sink)
-}
-
-/// A guess for a stored quasi-steady position (by index), or `None` for the solver's own.
-pub type Guess<'a> = dyn Fn(usize) -> Result<Option<State>> + Sync + 'a;
-
-/// As [`solve`], a quasi-steady position starting from `guess` where it gives one (a mirror
-/// image, see [`FlowSettings::images`]).
-pub fn solve_guessed(
-    settings: &FlowSettings,
-    mesh: Mesh,
-    from: ResumeFrom,
-    progress: &dyn Progress,
-    guess: &Guess,
     mut sink: impl FnMut(SolvedStep) -> Result<()>,
 ) -> Result<()> {
     let stored = settings.stored_steps();
@@ -550,7 +538,7 @@ pub fn solve_guessed(
                 .map_err(|e| InputError::new(format!("flow: {e}")))?;
             let end = from.stored_end.unwrap_or(stored.len()).min(stored.len());
             for (s, &k) in stored.iter().enumerate().take(end).skip(from.stored_done) {
-                solve_position(&mut solver, s, k, dt, progress, guess, &mut sink)?;
+                solve_position(&mut solver, s, k, dt, progress, &|_| Ok(None), &mut sink)?;
             }
         }
         Mode::Transient => {
