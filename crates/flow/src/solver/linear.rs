@@ -181,8 +181,8 @@ pub struct DirectSolver {
     pub symbolic_total_seconds: f64,
     /// Wall-clock time of all triangular solves so far, s.
     pub solve_total_seconds: f64,
-    /// Contraction of the relative change per iteration seen just after the last
-    /// factorisation (the rate fresh factors buy), or `None` before any was measured.
+    /// Contraction per iteration of the best relative change over the first iterations after
+    /// the last factorisation (the rate fresh factors buy), or `None` before any was measured.
     pub fresh_rate: Option<f64>,
 }
 

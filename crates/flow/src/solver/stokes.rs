@@ -181,9 +181,9 @@ fn scale_state(state: &State, scaling: Scaling, pin: Option<usize>, out: &mut [f
 /// solver's current LU factors `M`; Anderson acceleration mixes the iterates. Only the
 /// iterations that refactorise (and the converged one) store `A(x)`: the others take the
 /// residual matrix-free ([`Assembly::residual`], the same bits). With fresh factors
-/// (`M = A(x)`) the step is a plain Picard step. The factors are renewed when the relative change
-/// fails to shrink by `params.refactor_ratio` per iteration, or earlier when the cost model in
-/// iterations says fresh factors save time (`refactor_pays`); a warm start
+/// (`M = A(x)`) the step is a plain Picard step. The factors are renewed when the best relative
+/// change so far fails to shrink by `params.refactor_ratio` per iteration, or earlier when the
+/// cost model in iterations says fresh factors save time ([`FactorLife::replace`]); a warm start
 /// (the previous rotor position or time step) needs about one factorisation or none. On
 /// convergence a pressure projection makes the continuity rows of the last linear system hold to
 /// round-off (see [`projection`](super::projection)), so the returned fluxes conserve mass
@@ -228,10 +228,8 @@ pub fn solve_pose(
     let mut r = vec![0.0; 3 * n];
     let mut scales: Option<(f64, f64)> = None;
     let mut converged = false;
-    let mut prev_change = f64::INFINITY;
-    let mut since_factor = 0usize;
     let mut want_factor = false;
-    let mut rates: Vec<f64> = Vec::new();
+    let mut life = FactorLife::default();
     let mut source: Vec<Point> = Vec::new();
     // Starting from rest, every shear rate is zero and the viscosity would sit at its upper bound
     // everywhere; the pressure of that first solve then poisons the deferred terms of the next.
@@ -290,8 +288,7 @@ pub fn solve_pose(
         let t1 = Instant::now();
         if refactor {
             solver.factorize(&ops.pattern, &sys.values, scaling, it)?;
-            since_factor = 0;
-            rates.clear();
+            life.clear();
             // New factors change the map x -> x + M^-1 (b - A x): old differences would mislead
             // the mixing. With fresh factors every iteration (plain Picard) the map stays the
             // same and the history is kept.
@@ -304,7 +301,6 @@ pub fn solve_pose(
             *ri += xi;
         }
         info.linear_seconds += t1.elapsed().as_secs_f64();
-        since_factor += 1;
         unscale(&sys, &r, &mut y);
         if it == 1 && from_rest && wall_rate == 0.0 {
             rescale_stress_driven(ops, params, &mut y, params.viscosity(first_rate));
@@ -368,17 +364,11 @@ pub fn solve_pose(
             converged = true;
             break;
         }
-        if since_factor >= 2 {
-            rates.push(change / prev_change);
-            if rates.len() == 2 {
-                solver.fresh_rate = Some((rates[0] * rates[1]).sqrt());
-            }
+        life.push(change);
+        if let Some(rate) = life.prime_rate() {
+            solver.fresh_rate = Some(rate);
         }
-        want_factor = params.refactor_ratio == 0.0 || refactor_pays(&rates, change, params, solver);
-        if want_factor {
-            rates.clear();
-        }
-        prev_change = change;
+        want_factor = params.refactor_ratio == 0.0 || life.replace(params, solver);
         let to_mixing = |s: &State, z: &mut [f64]| {
             z.par_chunks_mut(3)
                 .zip(s.u.par_iter().zip(s.p.par_iter()))
@@ -433,33 +423,86 @@ pub fn solve_pose(
 }
 
 /// Contraction rates a factor is measured over before it may be replaced. Fresh factors restart
-/// the Anderson history, whose first steps contract erratically, and near convergence at
-/// n = 0.2 the rule can refactorise every three iterations; waiting for four rates saved about a
+/// the Anderson history, whose first steps contract erratically. With rates from one change to
+/// the next (before [`FactorLife`] took the envelope), waiting for four saved about a
 /// factorisation per position in sweeps 1 ms apart, but made the built-in quick preset's n = 0.2
 /// sweep (positions 3.6 degrees apart) stall at its 39th position (docs/flow-performance.md).
 const RATES_BEFORE_JUDGING: usize = 2;
 
-/// Whether renewing the factors now saves time. With `rho` the recent contraction per iteration
-/// (geometric mean of the last three), the remaining iterations are `ln(tol / change) / ln(rho)`;
-/// fresh factors cost `params.factor_cost` iterations and then contract at the rate measured
-/// after the last factorisation. Stagnation (`rho >= params.refactor_ratio`) always
-/// refactorises. A factor is judged only after [`RATES_BEFORE_JUDGING`] rates measured with
-/// it. Only iteration counts enter, never clock times, so the path is reproducible.
-fn refactor_pays(rates: &[f64], change: f64, params: &FlowParams, solver: &DirectSolver) -> bool {
-    if rates.len() < RATES_BEFORE_JUDGING {
-        return false;
+/// The relative changes of the iterations since the factors were last renewed (or since the
+/// solve began, for factors carried over from the previous position), which judge them.
+///
+/// The change is not monotone: Anderson mixing jumps up by a factor of 1.5-2 now and then and
+/// falls further in the next iterations. Rates measured from one change to the next then swing
+/// between 0.4 and 2, and three of them could read as stagnation (a geometric mean above
+/// `refactor_ratio`) right after a factorisation, which restarts the mixing history and so
+/// renewed the factors every three iterations near convergence at n = 0.2. The rates here are
+/// those of the lower envelope (the best change so far), which falls only when the iteration
+/// gains ground.
+#[derive(Debug, Default)]
+struct FactorLife {
+    /// The lowest change up to each iteration.
+    best: Vec<f64>,
+}
+
+/// Envelope rates a factor is judged over: stagnation is less than a `refactor_ratio` gain per
+/// iteration over this many iterations.
+const JUDGING_WINDOW: usize = 4;
+
+/// Envelope rates that measure what fresh factors buy (their first iterations).
+const PRIME: usize = 6;
+
+impl FactorLife {
+    fn clear(&mut self) {
+        self.best.clear();
     }
-    let k = rates.len().min(3);
-    let rho = rates[rates.len() - k..].iter().map(|r| r.ln()).sum::<f64>() / k as f64;
-    let rho = rho.exp();
-    if rho >= params.refactor_ratio {
-        return true;
+
+    fn push(&mut self, change: f64) {
+        let best = self.best.last().map_or(change, |&b| b.min(change));
+        self.best.push(best);
     }
-    let decades = (params.tolerance / change).ln();
-    let fresh = solver.fresh_rate.unwrap_or(0.5).clamp(1e-3, 0.9);
-    let now = decades / rho.ln();
-    let then = decades / fresh.ln();
-    now > params.factor_cost + then
+
+    /// Envelope rates measured so far.
+    fn rates(&self) -> usize {
+        self.best.len().saturating_sub(1)
+    }
+
+    /// Geometric-mean envelope rate over the last `k` iterations.
+    fn rate(&self, k: usize) -> f64 {
+        let m = self.best.len();
+        (self.best[m - 1] / self.best[m - 1 - k]).powf(1.0 / k as f64)
+    }
+
+    /// The envelope rate of the factor's first [`PRIME`] iterations after the one that
+    /// renewed it, while they are being measured (at least two).
+    fn prime_rate(&self) -> Option<f64> {
+        let k = self.rates();
+        (RATES_BEFORE_JUDGING..=PRIME).contains(&k).then(|| self.rate(k))
+    }
+
+    /// Whether renewing the factors now saves time. With `rho` the envelope rate over the last
+    /// [`JUDGING_WINDOW`] iterations (fewer early on), the remaining iterations are
+    /// `ln(tol / best) / ln(rho)`; fresh factors cost `params.factor_cost` iterations and then
+    /// contract at the rate fresh factors were measured to buy ([`Self::prime_rate`]).
+    /// Stagnation (`rho >= params.refactor_ratio`) always refactorises. A factor is judged only
+    /// after [`RATES_BEFORE_JUDGING`] rates measured with it. Only iteration counts enter, never
+    /// clock times, so the path is reproducible.
+    fn replace(&self, params: &FlowParams, solver: &DirectSolver) -> bool {
+        let k = self.rates();
+        if k < RATES_BEFORE_JUDGING {
+            return false;
+        }
+        let rho = self.rate(k.min(JUDGING_WINDOW));
+        if rho >= params.refactor_ratio {
+            return true;
+        }
+        let best = *self.best.last().expect("judged after two rates");
+        let decades = (params.tolerance / best).ln();
+        let fresh = solver.fresh_rate.unwrap_or(0.5).clamp(1e-3, 0.9);
+        let now = decades / rho.ln();
+        let then = decades / fresh.ln();
+        now > params.factor_cost + then
+    }
 }
 
 /// Makes the continuity rows of the last assembled system `A x = b` hold to round-off (`x`
@@ -568,4 +611,52 @@ fn diagnose(links: &Links, link_flux: &[f64], boundary_flux: &[f64], info: &mut 
             }
         })
         .collect();
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solver::Factorisation;
+
+    fn life(changes: &[f64]) -> FactorLife {
+        let mut l = FactorLife::default();
+        changes.iter().for_each(|&c| l.push(c));
+        l
+    }
+
+    fn judge(changes: &[f64]) -> bool {
+        let mut solver = DirectSolver::new(Factorisation::default());
+        solver.fresh_rate = Some(0.6);
+        life(changes).replace(&FlowParams::default(), &solver)
+    }
+
+    #[test]
+    fn a_jump_of_the_mixing_is_not_stagnation() {
+        // Rates change to change 0.5 and 1.8 (geometric mean 0.95): the best change halved.
+        assert!(!judge(&[1e-5, 5e-6, 9e-6]));
+        // A run that gains ground between jumps keeps its factors.
+        assert!(!judge(&[1e-5, 5e-6, 9e-6, 3e-6, 4e-6]));
+        assert!((life(&[1e-5, 5e-6, 9e-6]).rate(2) - 0.5f64.sqrt()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn no_ground_gained_or_lost_is_stagnation() {
+        assert!(judge(&[1e-5, 1.1e-5, 1.3e-5]));
+        assert!(judge(&[1e-5, 9.9e-6, 9.8e-6, 1e-5]));
+        // Less than a 5 % gain per iteration over the window of four.
+        assert!(judge(&[1e-5, 2e-6, 1.95e-6, 1.9e-6, 1.85e-6, 1.8e-6]));
+    }
+
+    #[test]
+    fn factors_are_judged_after_two_rates_and_by_their_cost() {
+        assert!(!judge(&[1e-5]));
+        assert!(!judge(&[1e-5, 2e-5]));
+        // 0.8 per iteration from 1e-3 needs 31 more; fresh factors at 0.6 need 10 + 13.5.
+        assert!(judge(&[1.5625e-3, 1.25e-3, 1e-3]));
+        // 0.7 per iteration: 19.4 more against 10 + 13.5.
+        assert!(!judge(&[2.0408e-3, 1.4286e-3, 1e-3]));
+        let l = life(&[1e-3, 5e-4, 2.5e-4, 1.25e-4]);
+        assert!((l.prime_rate().unwrap() - 0.5).abs() < 1e-12);
+        assert_eq!(life(&[1.0; 8]).prime_rate(), None);
+    }
 }
