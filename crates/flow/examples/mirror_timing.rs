@@ -6,8 +6,10 @@
 //! number a quarter turn later, each from the mirror image of its counterpart (as the flow
 //! stage does: the first factorises afresh, the next keep its factors while they serve), and
 //! prints the mean wall seconds, iterations and
-//! factorisations per position of each kind, and the largest velocity difference between a
-//! mirrored position and a direct solve of it from rest.
+//! factorisations per position of each kind (each mirrored one split into assembly, symbolic
+//! analysis, factorisation, triangular solves, the rest of the linear algebra, mostly the
+//! pressure projection, and the time outside the solve), and the largest velocity difference
+//! between a mirrored position and a direct solve of it from rest.
 
 use std::time::Instant;
 
@@ -74,11 +76,20 @@ fn main() {
         wall += t.elapsed().as_secs_f64();
         its += sol.info.iterations;
         facts += sol.info.numeric_factorisations;
+        let i = &sol.info;
         println!(
-            "  mirrored position {k}: {:.2} s, {} iterations, {} factorisations",
+            "  mirrored position {k}: {:.2} s, {} iterations, {} factorisations | {:.2} s \
+             assembly, {:.2} symbolic, {:.2} factorisation, {:.2} solves, {:.2} other linear \
+             (projection), {:.2} outside these",
             t.elapsed().as_secs_f64(),
-            sol.info.iterations,
-            sol.info.numeric_factorisations
+            i.iterations,
+            i.numeric_factorisations,
+            i.assemble_seconds,
+            i.symbolic_seconds,
+            i.factor_seconds,
+            i.solve_seconds,
+            i.linear_seconds - i.symbolic_seconds - i.factor_seconds - i.solve_seconds,
+            t.elapsed().as_secs_f64() - i.assemble_seconds - i.linear_seconds,
         );
         last = Some((time, sol));
     }

@@ -477,7 +477,9 @@ impl FactorLife {
     /// renewed it, while they are being measured (at least two).
     fn prime_rate(&self) -> Option<f64> {
         let k = self.rates();
-        (RATES_BEFORE_JUDGING..=PRIME).contains(&k).then(|| self.rate(k))
+        (RATES_BEFORE_JUDGING..=PRIME)
+            .contains(&k)
+            .then(|| self.rate(k))
     }
 
     /// Whether renewing the factors now saves time. With `rho` the envelope rate over the last
