@@ -1024,15 +1024,19 @@ pub fn run(
             let handles: Vec<_> = (0..lanes)
                 .map(|lane| {
                     scope.spawn(move || {
-                        let r = rayon::ThreadPoolBuilder::new()
-                            .num_threads(threads)
-                            .build()
-                            .context("cannot start a flow lane's threads")
-                            .and_then(|pool| pool.install(|| solve_lane(lane)));
-                        if r.is_err() {
+                        // A panic stops the other lanes too: one waiting for a source this
+                        // lane held would otherwise wait for ever, and the scope with it.
+                        let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                            rayon::ThreadPoolBuilder::new()
+                                .num_threads(threads)
+                                .build()
+                                .context("cannot start a flow lane's threads")
+                                .and_then(|pool| pool.install(|| solve_lane(lane)))
+                        }));
+                        if !matches!(r, Ok(Ok(()))) {
                             stop_others();
                         }
-                        r
+                        r.unwrap_or_else(|panic| std::panic::resume_unwind(panic))
                     })
                 })
                 .collect();

@@ -53,11 +53,11 @@ pub struct FlowParams {
     /// (see [`FlowParams::factor_cost`]); 0 refactorises every iteration (plain Picard).
     pub refactor_ratio: f64,
     /// Cost of a numeric factorisation in units of one iteration with the current factors, for
-    /// the refactorisation decision (default 10). A factorisation takes as long as 3-4
+    /// the refactorisation decision (default 15). A factorisation takes as long as 4-6
     /// iterations at 20k-181k cells, but the savings the model expects from fresh factors are
-    /// optimistic, and 10 gave the least work on the meshes measured (20 costs more at n = 0.4;
-    /// 2 or 4 buy a few tenths of an iteration for more factorisations; see
-    /// docs/flow-performance.md). A fixed model rather than measured wall-clock times, so that
+    /// optimistic: with the envelope rates of session 9, 15 gave the least work at 181k cells
+    /// for n = 0.2, 0.4 and 0.8 (10 refactorises more at n = 0.2, 20 iterates more at n = 0.4;
+    /// see docs/flow-performance.md). A fixed model rather than measured wall-clock times, so that
     /// the iteration path, hence every number, is the same from run to run and whatever the
     /// machine's load.
     pub factor_cost: f64,
@@ -80,7 +80,7 @@ impl Default for FlowParams {
             stabilisation: 1.0,
             non_orthogonal_limit: 1.0,
             refactor_ratio: 0.95,
-            factor_cost: 10.0,
+            factor_cost: 15.0,
             factorisation: Factorisation::SymmetricLdltSingle,
         }
     }
