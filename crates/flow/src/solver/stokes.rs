@@ -429,8 +429,8 @@ pub fn solve_pose(
 /// sweep (positions 3.6 degrees apart) stall at its 39th position (docs/flow-performance.md).
 const RATES_BEFORE_JUDGING: usize = 2;
 
-/// The relative changes of the iterations since the factors were last renewed (or since the
-/// solve began, for factors carried over from the previous position), which judge them.
+/// The best relative change up to each iteration since the factors were last renewed (or since
+/// the solve began, for factors carried over from the previous position), which judges them.
 ///
 /// The change is not monotone: Anderson mixing jumps up by a factor of 1.5-2 now and then and
 /// falls further in the next iterations. Rates measured from one change to the next then swing
@@ -634,7 +634,8 @@ mod tests {
 
     #[test]
     fn a_jump_of_the_mixing_is_not_stagnation() {
-        // Rates change to change 0.5 and 1.8 (geometric mean 0.95): the best change halved.
+        // From one change to the next 0.5 and 1.8 (geometric mean 0.949, at the stagnation
+        // threshold); the best change halved.
         assert!(!judge(&[1e-5, 5e-6, 9e-6]));
         // A run that gains ground between jumps keeps its factors.
         assert!(!judge(&[1e-5, 5e-6, 9e-6, 3e-6, 4e-6]));
@@ -653,9 +654,10 @@ mod tests {
     fn factors_are_judged_after_two_rates_and_by_their_cost() {
         assert!(!judge(&[1e-5]));
         assert!(!judge(&[1e-5, 2e-5]));
-        // 0.8 per iteration from 1e-3 needs 31 more; fresh factors at 0.6 need 10 + 13.5.
+        // 0.8 per iteration from 1e-3 needs 31 more; fresh factors at 0.6 need 15 + 13.5
+        // (`factor_cost` 15).
         assert!(judge(&[1.5625e-3, 1.25e-3, 1e-3]));
-        // 0.7 per iteration: 19.4 more against 10 + 13.5.
+        // 0.7 per iteration: 19.4 more against 15 + 13.5.
         assert!(!judge(&[2.0408e-3, 1.4286e-3, 1e-3]));
         let l = life(&[1e-3, 5e-4, 2.5e-4, 1.25e-4]);
         assert!((l.prime_rate().unwrap() - 0.5).abs() < 1e-12);
