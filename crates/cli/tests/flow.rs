@@ -515,22 +515,34 @@ fn mirrored_positions_give_the_file_solved_without_them() {
     )
     .unwrap();
     assert_files_agree(&plain, &two, 14, "mirrored, two lanes");
-    // In single precision the file is `f32`, the parts stay `f64` (the images start from them).
+    // In single precision the file is `f32` and so are the parts' steps, but the parts of the
+    // positions the images start from keep their `f64` state beside (`restart`): the images
+    // start from the same bits as in `f64`, so they take the same iterations, one by one.
     let single = dir.path().join("single.h5");
     let toml_single = toml(true, 1).replace("[flow]\n", "[flow]\nsingle_precision = true\n");
-    run_case(
-        &Case::from_toml(&toml_single, "test").unwrap(),
-        &single,
-        false,
-        None,
-    )
-    .unwrap();
+    let single_case = Case::from_toml(&toml_single, "test").unwrap();
+    run_case(&single_case, &single, false, None).unwrap();
     assert_files_agree(&plain, &single, 14, "mirrored, single precision");
-    let ss: usize = iterations(&single)[6..].iter().sum();
-    println!("positions from images, single precision: {ss} iterations");
-    assert!(
-        5 * ss < sa,
-        "positions from images took {ss} iterations in single precision, solved ones {sa}"
+    assert_eq!(iterations(&single), b, "single precision");
+    let killed_single = dir.path().join("killed-single.h5");
+    assert!(run_case(&single_case, &killed_single, false, Some(12)).is_err());
+    for s in 0..12 {
+        let part =
+            hdf5::File::open(parts_dir(&killed_single).join(format!("step_{s:06}.h5"))).unwrap();
+        let u = part.dataset("step/u").unwrap();
+        assert_eq!(u.dtype().unwrap().size(), 4, "part {s}");
+        // The sources: 4 ..= 1 of the reflections 6 ..= 9, 0 ..= 3 of the mirror images.
+        assert_eq!(part.link_exists("restart"), s <= 4, "part {s}");
+    }
+    assert_eq!(
+        run_case(&single_case, &killed_single, true, None).unwrap(),
+        12
+    );
+    assert_files_agree(
+        &single,
+        &killed_single,
+        14,
+        "single precision, killed and resumed",
     );
     let killed = dir.path().join("killed.h5");
     assert!(run_case(&with, &killed, false, Some(12)).is_err());

@@ -27,7 +27,7 @@ use crate::cache::Fingerprint;
 use crate::case::{Case, FlowSection};
 use crate::error::InputError;
 use crate::store::flow::{
-    read_cell_state, read_mesh, read_restart, read_step, step_name, write_distributions,
+    read_mesh, read_part_state, read_restart, read_step, step_name, write_distributions,
     write_mesh, write_restart, write_step, write_step_summaries, xdmf, Distributions, StepRecord,
     StepSummary, StoredMesh, TrackingMap, TrackingZone,
 };
@@ -867,6 +867,9 @@ pub fn run(
     let sources: Vec<Option<usize>> = (0..stored_total)
         .map(|s| images.as_ref().and_then(|m| m.source(s)))
         .collect();
+    // The positions others start from: a single-precision part keeps their `f64` state.
+    let mut is_source = vec![false; stored_total];
+    sources.iter().flatten().for_each(|&s| is_source[s] = true);
     let schedule = Schedule::new(&blocks, complete, sources);
     let stored_mesh = StoredMesh::from_mesh(&mesh);
     let cells = mesh.n_cells();
@@ -932,10 +935,22 @@ pub fn run(
             anyhow::bail!("stopped after {} stored steps (as asked)", *count);
         }
         let rec = StepRecord::from_solution(s.step, s.time, &mesh, &m, s.solution)?;
+        // A part holds its step in the file's precision; the state a run restarts from or an
+        // image starts from stays `f64` beside it (an image of an `f32`-rounded state costs
+        // about two more iterations at 181k cells).
+        let single = settings.single_precision;
         store::write_atomically(&part_path(&parts, s.stored), "flow-part", "", |f| {
-            write_step(f, "step", &rec, &stored_mesh, false)?;
-            if let Some((cur, prev)) = s.restart {
-                write_restart(f, cur, prev)?;
+            write_step(f, "step", &rec, &stored_mesh, single)?;
+            match s.restart {
+                Some((cur, prev)) => write_restart(f, cur, prev)?,
+                None if single && is_source[s.stored] => {
+                    let state = State {
+                        u: s.solution.velocity.clone(),
+                        p: s.solution.pressure.clone(),
+                    };
+                    write_restart(f, &state, None)?;
+                }
+                None => {}
             }
             Ok(())
         })?;
@@ -955,8 +970,9 @@ pub fn run(
             return Ok(None);
         };
         let path = part_path(&parts, source);
-        let state = read_cell_state(&store::open(&path)?.group("step")?)
-            .with_context(|| format!("reading {}", path.display()))?;
+        let part = store::open(&path)?;
+        let state =
+            read_part_state(&part).with_context(|| format!("reading {}", path.display()))?;
         Ok(Some(images.image(s, &state)))
     };
     // Stops the other lanes after a failure: those waiting for a layout or a source wake.

@@ -930,6 +930,18 @@ pub fn read_cell_state(g: &Group) -> Result<State> {
     })
 }
 
+/// The `f64` cell state of a part file (velocity and pressure per cell), which the image of
+/// a quasi-steady position starts from: the part's `restart` level where it has one (a
+/// single-precision part keeps its sources' state so, beside its `f32` fields), else the
+/// cell fields of its `step` group.
+pub fn read_part_state(part: &Group) -> Result<State> {
+    if part.link_exists("restart") {
+        Ok(read_restart(part)?.0)
+    } else {
+        read_cell_state(&part.group("step")?)
+    }
+}
+
 /// Reads a step group written by [`write_step`].
 pub fn read_step(g: &Group, zones: usize) -> Result<StepRecord> {
     Ok(StepRecord {
