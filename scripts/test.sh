@@ -2,7 +2,7 @@
 # Every test: the Rust workspace (cargo test), then the Python package built as a wheel and
 # installed into .venv, tested with pytest.
 set -euo pipefail
-source "$(dirname "$0")/setup.sh" "numpy>=1.21" "pytest>=7" "h5py>=3" "scipy>=1.8" "distributed>=2023.1"
+source "$(dirname "$0")/setup.sh" "numpy>=1.21" "pytest>=7" "h5py>=3" "scipy>=1.8" "distributed>=2023.1" "vtk>=9.2"
 cd "$DISPMIX_ROOT"
 
 echo "== cargo test"
