@@ -944,11 +944,7 @@ pub fn run(
             match s.restart {
                 Some((cur, prev)) => write_restart(f, cur, prev)?,
                 None if single && is_source[s.stored] => {
-                    let state = State {
-                        u: s.solution.velocity.clone(),
-                        p: s.solution.pressure.clone(),
-                    };
-                    write_restart(f, &state, None)?;
+                    write_restart(f, &s.solution.state(), None)?;
                 }
                 None => {}
             }
